@@ -30,7 +30,7 @@ class Observation(NamedTuple):
     """First coordinate of Π(x, O_k), the closest point of the nearest obstacle."""
     py: float
     """Second coordinate of Π(x, O_k)."""
-    count: int
+    n_closest: int
     """Number of distinct closest points on O_k (1: Π is unique)."""
     seg_d: float
     """d(Ls(x, 0), O_k): distance from the segment joining x and the target to O_k."""

@@ -1,0 +1,64 @@
+"""The closed loop of a plant, a hybrid controller and a perception, as a hybrid system."""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hybridnav.perception.base import Observation, Perception
+from hybridnav.robots import SingleIntegrator
+
+Vec = NDArray[np.float64]
+
+
+class Controller(Protocol):
+    """A thesis controller: flow map u, flow and jump sets, jump map, over observations."""
+
+    def flow(self, x: Vec, q: Any, obs: Observation) -> tuple[float, float]: ...
+    def in_flow_set(self, x: Vec, q: Any, obs: Observation) -> bool: ...
+    def in_jump_set(self, x: Vec, q: Any, obs: Observation) -> bool: ...
+    def jump(self, x: Vec, q: Any, obs: Observation) -> Any: ...
+    def mode(self, q: Any) -> int: ...
+
+
+class ClosedLoop:
+    """ẋ = plant(u(x, q)) with u, C and D from the controller and x observed by perception.
+
+    The last observation is cached: the solver asks for the flow map, the jump set and the
+    flow set at the same x, and each of them would otherwise query the perception again.
+    """
+
+    def __init__(
+        self, controller: Controller, perception: Perception, plant: SingleIntegrator
+    ) -> None:
+        self.controller = controller
+        self.perception = perception
+        self.plant = plant
+        self._key: tuple[float, float] | None = None
+        self._obs: Observation | None = None
+
+    def observe(self, x: Vec) -> Observation:
+        """The perception's observation at x (cached for the last x)."""
+        key = (float(x[0]), float(x[1]))
+        if key != self._key or self._obs is None:
+            self._obs = self.perception.observe(x)
+            self._key = key
+        return self._obs
+
+    def flow_map(self, x: Vec, q: Any) -> Vec:
+        u1, u2 = self.controller.flow(x, q, self.observe(x))
+        return self.plant.velocity(u1, u2)
+
+    def in_flow_set(self, x: Vec, q: Any) -> bool:
+        return self.controller.in_flow_set(x, q, self.observe(x))
+
+    def in_jump_set(self, x: Vec, q: Any) -> bool:
+        return self.controller.in_jump_set(x, q, self.observe(x))
+
+    def jump_map(self, x: Vec, q: Any) -> Any:
+        return self.controller.jump(x, q, self.observe(x))
+
+    def mode(self, q: Any) -> int:
+        return self.controller.mode(q)

@@ -1,0 +1,524 @@
+"""Chapter 3: hybrid feedback for 2D worlds with convex obstacles.
+
+The controller is the hybrid system (3.28) with state ξ = (x, m, k): x the robot's centre
+(target at the origin), m ∈ {−1, 0, 1} the mode indicator (0 move-to-target, 1 clockwise
+and −1 counter-clockwise obstacle avoidance), k the obstacle being avoided.
+
+Every set is decided from one :class:`~hybridnav.perception.Observation` of the nearest
+obstacle O_k: its distance d, its closest point Π, and d(Ls(x, 0), O_k).  Only the nearest
+obstacle matters: γ < r̄s − rs makes the γ-bands N_γ(D_ra(O_i)) pairwise disjoint
+(Assumption 3.1), so for every other obstacle i the point lies outside its band, where
+F_0^i and J_m^i hold and J_0^i and F_m^i do not — the unions and intersections of
+(3.16) and (3.20) reduce to the nearest obstacle's terms.
+
+Following SPEC §5, every band test is extended below ϱ = 0 (``d ≤ ra + γ`` with no lower
+bound), so a state pushed by rounding slightly inside D_ra still belongs to a set.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hybridnav.errors import ParameterError
+from hybridnav.perception.base import Observation, Perception
+from hybridnav.world import World, obstacle_label
+
+TIE_TOLERANCE = 1e-9
+"""|xᵀs| ≤ TIE_TOLERANCE·‖x‖‖s‖ counts as xᵀs = 0 in M(x) (3.23) (SPEC §1)."""
+
+REGIONS = ("outside", "back", "front", "side_1", "side_-1")
+"""Names returned by :meth:`HybridConvex2D.region`: outside the γ-band, R_b, R_f, R_1, R_−1."""
+
+
+def nu(z: int, p1: float, p2: float) -> tuple[float, float]:
+    """ν_z(p) = [[0, z], [−z, 0]] p: ν_1 rotates by −90°, ν_{−1} by +90° (SPEC §0)."""
+    return (z * p2, -z * p1)
+
+
+def default_s(x0: Sequence[float]) -> tuple[float, float]:
+    """s = ν_{−1}(x(0)/‖x(0)‖), so that x(0) ∈ L≥(0, ν_1(s)) (Algorithm 1, SPEC §1)."""
+    n = math.hypot(x0[0], x0[1])
+    if n == 0.0:
+        return (0.0, -1.0)
+    return nu(-1, x0[0] / n, x0[1] / n)
+
+
+@dataclass(frozen=True)
+class Convex2DParams:
+    """Parameters of the chapter-3 controller, all checked against the world.
+
+    r: robot radius; rs: safety margin; γ > γs > γa > 0: the widths of the layers of
+    Fig. 3.1 around D_ra(O_i); κ: the gain of (3.4a); s: the vector of M(x) (3.23).
+    """
+
+    r: float
+    rs: float
+    gamma: float
+    gamma_s: float
+    gamma_a: float
+    kappa: float
+    s: tuple[float, float]
+    dwell_time: float | None = None
+    """τ between consecutive jumps (Remark 3.2); None: one integration step."""
+    max_jumps: int = 10_000
+    """A run with more jumps than this ends with status ``zeno``."""
+
+    @property
+    def ra(self) -> float:
+        """ra = r + rs: the radius the robot's centre keeps from every obstacle."""
+        return self.r + self.rs
+
+
+@dataclass(frozen=True)
+class ConvexState:
+    """Discrete state (m, k) of (3.28): mode indicator and index of the avoided obstacle."""
+
+    m: int = 0
+    k: int = -1
+
+
+def eta(rho: float, gamma_a: float, gamma_s: float) -> float:
+    """η(ϱ) of (3.8): 0 for ϱ ≤ γa, (ϱ − γa)/(γs − γa) between, 1 for ϱ ≥ γs."""
+    if rho <= gamma_a:
+        return 0.0
+    if rho >= gamma_s:
+        return 1.0
+    return (rho - gamma_a) / (gamma_s - gamma_a)
+
+
+class HybridConvex2D:
+    """The hybrid controller (3.4) with sets (3.14)–(3.21) and jump map (3.22)–(3.27)."""
+
+    def __init__(self, params: Convex2DParams) -> None:
+        self.params = params
+        p = params
+        self._ra = p.ra
+        self._band = p.ra + p.gamma
+        self._land = p.ra + p.gamma_s
+        self._ext_front = p.ra + p.gamma_a
+        s1, s2 = p.s
+        self._s = (float(s1), float(s2))
+        self._s_norm = math.hypot(s1, s2)
+
+    # -- hybrid-system interface ---------------------------------------------------------
+
+    def initial_state(self) -> ConvexState:
+        """ξ(0, 0) has m = 0 (Algorithm 1); k is set at the first jump."""
+        return ConvexState(0, -1)
+
+    def mode(self, q: ConvexState) -> int:
+        """The mode indicator m of a discrete state."""
+        return q.m
+
+    def flow(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> tuple[float, float]:
+        """u(x, m) = −κσx + κ(1 − σ)v(x, m), (3.4a), with v (3.5) and σ (3.6)."""
+        x1 = float(x[0])
+        x2 = float(x[1])
+        kappa = self.params.kappa
+        m = q.m
+        if m == 0:
+            return (-kappa * x1, -kappa * x2)
+        sigma = eta(obs.d - self._ra, self.params.gamma_a, self.params.gamma_s)
+        v1, v2 = self.rotational_vector(x1, x2, m, obs)
+        a = -kappa * sigma
+        b = kappa * (1.0 - sigma)
+        return (a * x1 + b * v1, a * x2 + b * v2)
+
+    def in_flow_set(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> bool:
+        """ξ ∈ F: F_0 (3.15)–(3.16) for m = 0, F_m (3.17), (3.20) for m = ±1."""
+        if q.m == 0:
+            return self.flow_set_0(x, obs)
+        return self.flow_set_m(x, q.m, obs)
+
+    def in_jump_set(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> bool:
+        """ξ ∈ J: J_0 (3.14), (3.16) for m = 0, J_m (3.19)–(3.20) for m = ±1."""
+        if q.m == 0:
+            return self.jump_set_0(x, obs)
+        return self.jump_set_m(x, q.m, obs)
+
+    def jump(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> ConvexState:
+        """(m, k)⁺ = (L(x, m), K(ξ)), (3.22), (3.27)."""
+        if q.m == 0:
+            return ConvexState(self.mode_selection(float(x[0]), float(x[1])), obs.k)
+        return ConvexState(0, q.k)
+
+    def step(
+        self, x: NDArray[np.float64], q: ConvexState, perception: Perception
+    ) -> tuple[tuple[float, float], ConvexState]:
+        """One control update as a robot runs it: jump if ξ ∈ J, then u (Algorithm 1)."""
+        obs = perception.observe(x)
+        if self.in_jump_set(x, q, obs):
+            q = self.jump(x, q, obs)
+        return self.flow(x, q, obs), q
+
+    # -- the thesis's objects ------------------------------------------------------------
+
+    def rotational_vector(
+        self, x1: float, x2: float, m: int, obs: Observation
+    ) -> tuple[float, float]:
+        """Rotational vector v(x, m) = ν_m((x − Π)/‖x − Π‖)·‖x‖, (3.5)."""
+        n1 = x1 - obs.px
+        n2 = x2 - obs.py
+        nn = math.hypot(n1, n2)
+        if nn == 0.0 or not math.isfinite(nn):
+            return (0.0, 0.0)
+        scale = math.hypot(x1, x2) / nn
+        return (m * n2 * scale, -m * n1 * scale)
+
+    def mode_selection(self, x1: float, x2: float) -> int:
+        """M(x) of (3.23): −1 if xᵀs < 0, +1 if xᵀs > 0, +1 on the tie (SPEC §1)."""
+        s1, s2 = self._s
+        xs = x1 * s1 + x2 * s2
+        if abs(xs) <= TIE_TOLERANCE * math.hypot(x1, x2) * self._s_norm:
+            return 1
+        return -1 if xs < 0.0 else 1
+
+    def in_band(self, obs: Observation) -> bool:
+        """x ∈ N_γ(D_ra(O_k)), extended below ϱ = 0 (SPEC §5)."""
+        return obs.k >= 0 and obs.d <= self._band
+
+    @staticmethod
+    def _normal_terms(x1: float, x2: float, obs: Observation) -> tuple[float, float]:
+        """xᵀ(x − Π) and x × (x − Π) (the cosine and sine parts of ψ(x, x − Π))."""
+        n1 = x1 - obs.px
+        n2 = x2 - obs.py
+        return (x1 * n1 + x2 * n2, x1 * n2 - x2 * n1)
+
+    def back_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_b (3.9): in the band and xᵀ(x − Π(x, O_k)) ≤ 0."""
+        if not self.in_band(obs):
+            return False
+        dot, _ = self._normal_terms(float(x[0]), float(x[1]), obs)
+        return dot <= 0.0
+
+    def front_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_f (3.11): in the band and Ls(x, 0) meets int D_ra(O_k) — open: d(Ls) < ra."""
+        return self.in_band(obs) and obs.seg_d < self._ra
+
+    def front_region_closure(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """The closure of R_f used in (3.14): d(Ls(x, 0), O_k) ≤ ra and xᵀ(x − Π) ≥ 0."""
+        if not self.in_band(obs) or obs.seg_d > self._ra:
+            return False
+        dot, _ = self._normal_terms(float(x[0]), float(x[1]), obs)
+        return dot >= 0.0
+
+    def extended_front(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """ER_f (3.18): in the band and Ls(x, 0) meets int D_{ra+γa}(O_k)."""
+        return self.in_band(obs) and obs.seg_d < self._ext_front
+
+    def side_region(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+        """R_m (3.12): neither back nor front, ψ(x, x − Π) ∈ [−π/2, 0] (m = 1) or [0, π/2].
+
+        Outside R_b, xᵀ(x − Π) > 0, so the angle condition is the sign of the cross
+        product x × (x − Π): ≤ 0 for R_1, ≥ 0 for R_{−1}.
+        """
+        if not self.in_band(obs) or obs.seg_d < self._ra:
+            return False
+        dot, cross = self._normal_terms(float(x[0]), float(x[1]), obs)
+        if dot <= 0.0:
+            return False
+        return cross <= 0.0 if m == 1 else cross >= 0.0
+
+    def gate(self, x: NDArray[np.float64], m: int, obs: Observation, tol: float = 1e-9) -> bool:
+        """G_m (3.10): in the band and ψ(x, x − Π) = −mπ/2 (to a relative tolerance)."""
+        if not self.in_band(obs):
+            return False
+        dot, cross = self._normal_terms(float(x[0]), float(x[1]), obs)
+        scale = math.hypot(x[0], x[1]) * math.hypot(x[0] - obs.px, x[1] - obs.py)
+        return abs(dot) <= tol * scale and cross * m < 0.0
+
+    def region(self, x: NDArray[np.float64], obs: Observation) -> str:
+        """Which of the regions of Fig. 3.2 holds x: one of :data:`REGIONS`.
+
+        Back and front are disjoint for convex obstacles; a point on R_1 ∩ R_{−1}
+        (ψ = 0) is reported as ``side_1``.
+        """
+        if not self.in_band(obs):
+            return "outside"
+        if self.back_region(x, obs):
+            return "back"
+        if self.front_region(x, obs):
+            return "front"
+        return "side_1" if self.side_region(x, 1, obs) else "side_-1"
+
+    def jump_set_0(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """J_0 = ∪_i D_{ra+γs}(O_i) ∩ closure(R_f^i), (3.14), (3.16)."""
+        return obs.d <= self._land and self.front_region_closure(x, obs)
+
+    def flow_set_0(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """F_0 = ∩_i (W_ra ∖ int D_{ra+γs}(O_i)) ∪ R_{−1}^i ∪ R_1^i ∪ R_b^i, (3.15)–(3.16)."""
+        if obs.k < 0 or obs.d >= self._land:
+            return True
+        return (
+            self.back_region(x, obs)
+            or self.side_region(x, 1, obs)
+            or self.side_region(x, -1, obs)
+        )
+
+    def jump_set_m(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+        """J_m = ∩_i (W_ra ∖ int D_{ra+γ}(O_i)) ∪ R_b^i ∪ (R_{−m}^i ∖ ER_f^i), (3.19)–(3.20)."""
+        if obs.k < 0 or obs.d >= self._band:
+            return True
+        if self.back_region(x, obs):
+            return True
+        return self.side_region(x, -m, obs) and not self.extended_front(x, obs)
+
+    def flow_set_m(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+        """F_m = ∪_i (R_m^i ∪ ER_f^i) ∖ R_b^i, (3.17), (3.20)."""
+        if not self.in_band(obs) or self.back_region(x, obs):
+            return False
+        return self.side_region(x, m, obs) or self.extended_front(x, obs)
+
+
+# -- parameters from the world: the thesis's rules ----------------------------------------
+
+
+def _finite_positive(key: str, value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(key, f"must be a number, got {value!r}") from None
+    if not math.isfinite(v) or v <= 0.0:
+        raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
+    return v
+
+
+CONTROLLER_KEYS = frozenset(
+    {"safety_margin", "gamma", "gamma_s", "gamma_a", "kappa", "s", "dwell_time", "max_jumps"}
+)
+"""The scenario keys of ``type: hybrid_convex_2d`` (besides ``type``)."""
+
+
+def check_world(world: World, radius: float) -> None:
+    """Assumption 3.1, convexity and d(0, O_W) > r; raises ParameterError naming the rule."""
+    for i, o in enumerate(world.obstacles):
+        if not o.is_convex:
+            raise ParameterError(
+                f"obstacles[{i}]",
+                f"{obstacle_label(i)} is not convex; hybrid_convex_2d (chapter 3) needs "
+                "convex obstacles (use hybrid_nonconvex_2d)",
+            )
+    if world.workspace is not None and not world.workspace.is_convex:
+        raise ParameterError(
+            "workspace", "a bounded workspace must be convex for hybrid_convex_2d (SPEC §1)"
+        )
+    i, j, dist = world.closest_pair()
+    if dist <= 2.0 * radius:
+        raise ParameterError(
+            "obstacles",
+            f"Assumption 3.1 fails: d({obstacle_label(i)}, {obstacle_label(j)}) = {dist:.6g}"
+            f" is not greater than 2r = {2.0 * radius:.6g}",
+        )
+    d0 = world.target_clearance
+    if d0 <= radius:
+        raise ParameterError(
+            "target",
+            f"the target must be farther than r = {radius:.6g} from every obstacle, "
+            f"d(0, O_W) = {d0:.6g}",
+        )
+
+
+@dataclass(frozen=True)
+class DerivedQuantities:
+    """What the thesis derives from the world for chapter 3: r̄, r̄s (3.1), ranges."""
+
+    r_bar: float
+    rs_bar: float
+    target_clearance: float
+    closest_pair: tuple[int, int, float]
+
+
+def derived_quantities(world: World, radius: float) -> DerivedQuantities:
+    """r̄ (Assumption 3.1) and r̄s (3.1) for a robot of the given radius."""
+    return DerivedQuantities(
+        r_bar=world.r_bar,
+        rs_bar=world.rs_bar(radius),
+        target_clearance=world.target_clearance,
+        closest_pair=world.closest_pair(),
+    )
+
+
+def default_safety_margin(rs_bar: float) -> float:
+    """rs when the file gives none: 0.1, or a fifth of r̄s when that is smaller."""
+    return min(0.1, 0.2 * rs_bar)
+
+
+def default_gamma(rs_bar: float, rs: float, ra: float) -> float:
+    """γ when the file gives none: half of its admissible range (0, r̄s − rs).
+
+    Capped at max(2·ra, 0.5) so that a lone obstacle far from the target does not get a
+    band of many metres.
+    """
+    return min(0.5 * (rs_bar - rs), max(2.0 * ra, 0.5))
+
+
+def params_for_start(
+    world: World,
+    radius: float,
+    safety_margin: float | None,
+    overrides: Mapping[str, Any],
+    start: Sequence[float],
+) -> Convex2DParams:
+    """Every parameter of the chapter-3 controller for one start, checked (§3.3 summary).
+
+    ``world`` and ``start`` are in the target frame.  Defaults: rs = min(0.1, r̄s/5);
+    γ = min((r̄s − rs)/2, max(2ra, 0.5)); γs = γ/2; γa = γs/2; κ = 0.2 (the thesis's
+    value in all chapter-3 simulations); s = ν_{−1}(x(0)/‖x(0)‖).  Raises
+    :class:`ParameterError` naming the key and the rule that failed.
+    """
+    unknown = set(overrides) - CONTROLLER_KEYS
+    if unknown:
+        key = sorted(unknown)[0]
+        raise ParameterError(
+            key, f"unknown key for hybrid_convex_2d; known: {', '.join(sorted(CONTROLLER_KEYS))}"
+        )
+    if not math.isfinite(radius) or radius < 0.0:
+        raise ParameterError("robot.radius", f"must be ≥ 0, got {radius!r}")
+    check_world(world, radius)
+    rs_bar = world.rs_bar(radius)
+
+    rs = (
+        default_safety_margin(rs_bar)
+        if safety_margin is None
+        else _finite_positive("safety_margin", safety_margin)
+    )
+    if not rs < rs_bar:
+        raise ParameterError(
+            "safety_margin",
+            f"rs = {rs:.6g} must lie in (0, r̄s) with r̄s = min(r̄/2 − r, d(0, O_W) − r) "
+            f"= {rs_bar:.6g} (3.1)",
+        )
+    ra = radius + rs
+    hi = rs_bar - rs
+    if "gamma" in overrides:
+        gamma = _finite_positive("gamma", overrides["gamma"])
+    else:
+        gamma = default_gamma(rs_bar, rs, ra)
+    if not gamma < hi:
+        raise ParameterError(
+            "gamma", f"γ = {gamma:.6g} must lie in (0, r̄s − rs) = (0, {hi:.6g}) (§3.3.2)"
+        )
+    gamma_s = (
+        _finite_positive("gamma_s", overrides["gamma_s"])
+        if "gamma_s" in overrides
+        else 0.5 * gamma
+    )
+    if not gamma_s < gamma:
+        raise ParameterError("gamma_s", f"γs = {gamma_s:.6g} must lie in (0, γ = {gamma:.6g})")
+    gamma_a = (
+        _finite_positive("gamma_a", overrides["gamma_a"])
+        if "gamma_a" in overrides
+        else 0.5 * gamma_s
+    )
+    if not gamma_a < gamma_s:
+        raise ParameterError(
+            "gamma_a", f"γa = {gamma_a:.6g} must lie in (0, γs = {gamma_s:.6g})"
+        )
+    kappa = _finite_positive("kappa", overrides["kappa"]) if "kappa" in overrides else 0.2
+
+    x0 = (float(start[0]), float(start[1]))
+    if "s" in overrides:
+        sv = overrides["s"]
+        try:
+            s = (float(sv[0]), float(sv[1]))
+            if len(sv) != 2:
+                raise ValueError
+        except (TypeError, ValueError, IndexError):
+            raise ParameterError("s", f"must be a 2-vector, got {sv!r}") from None
+        if not (math.isfinite(s[0]) and math.isfinite(s[1])) or math.hypot(*s) == 0.0:
+            raise ParameterError("s", "must be a finite non-zero vector (3.23)")
+    else:
+        s = default_s(x0)
+
+    dwell: float | None = None
+    if "dwell_time" in overrides and overrides["dwell_time"] is not None:
+        try:
+            dwell = float(overrides["dwell_time"])
+        except (TypeError, ValueError):
+            raise ParameterError("dwell_time", "must be a number ≥ 0") from None
+        if not math.isfinite(dwell) or dwell < 0.0:
+            raise ParameterError("dwell_time", f"must be a finite number ≥ 0, got {dwell!r}")
+    max_jumps = 10_000
+    if "max_jumps" in overrides:
+        mj = overrides["max_jumps"]
+        if isinstance(mj, bool) or not isinstance(mj, int) or mj < 1:
+            raise ParameterError("max_jumps", f"must be an integer ≥ 1, got {mj!r}")
+        max_jumps = mj
+
+    check_start(world, ra, x0)
+    return Convex2DParams(
+        r=radius,
+        rs=rs,
+        gamma=gamma,
+        gamma_s=gamma_s,
+        gamma_a=gamma_a,
+        kappa=kappa,
+        s=s,
+        dwell_time=dwell,
+        max_jumps=max_jumps,
+    )
+
+
+def check_start(world: World, ra: float, x0: Sequence[float]) -> None:
+    """x(0, 0) ∈ W_ra: at least ra from every obstacle and from O_0 (Algorithm 1)."""
+    k, d, *_ = world.scene.observe(float(x0[0]), float(x0[1]))
+    if k >= 0 and d < ra:
+        raise ParameterError(
+            "robot.start",
+            f"the start is {d:.6g} from {obstacle_label(k)}, closer than ra = r + rs = "
+            f"{ra:.6g}: it must lie in the free workspace W_ra",
+        )
+    dw = world.scene.workspace_distance(float(x0[0]), float(x0[1]))
+    if dw < ra:
+        raise ParameterError(
+            "robot.start",
+            f"the start is {dw:.6g} from the workspace boundary, closer than ra = {ra:.6g}",
+        )
+
+
+def check_report(
+    world: World,
+    radius: float,
+    safety_margin: float | None,
+    overrides: Mapping[str, Any],
+    starts: Sequence[Sequence[float]],
+) -> dict[str, Any]:
+    """What `hybridnav check` prints: r̄, r̄s, the admissible ranges and the chosen values."""
+    per_start = [params_for_start(world, radius, safety_margin, overrides, s) for s in starts]
+    dq = derived_quantities(world, radius)
+    p = per_start[0]
+    i, j, dist = dq.closest_pair
+    return {
+        "controller": "hybrid_convex_2d",
+        "obstacles": len(world.obstacles),
+        "bounded_workspace": world.workspace is not None,
+        "r": radius,
+        "r_bar": dq.r_bar,
+        "closest_pair": [obstacle_label(i), obstacle_label(j), dist] if j >= 0 else None,
+        "target_clearance": dq.target_clearance,
+        "rs_bar": dq.rs_bar,
+        "ranges": {
+            "safety_margin": [0.0, dq.rs_bar],
+            "gamma": [0.0, dq.rs_bar - p.rs],
+            "gamma_s": [0.0, p.gamma],
+            "gamma_a": [0.0, p.gamma_s],
+            "kappa": [0.0, math.inf],
+        },
+        "values": {
+            "safety_margin": p.rs,
+            "ra": p.ra,
+            "gamma": p.gamma,
+            "gamma_s": p.gamma_s,
+            "gamma_a": p.gamma_a,
+            "kappa": p.kappa,
+            "dwell_time": p.dwell_time,
+            "max_jumps": p.max_jumps,
+        },
+        "s": [list(q.s) for q in per_start],
+    }

@@ -1,0 +1,231 @@
+"""A solver for hybrid systems H = (C, F, D, G) in the sense of §2.4 (Goebel et al.).
+
+The state flows by the flow map while it is in the flow set and jumps by the jump map
+when it is in the jump set; where both hold, jumps have priority by default (the thesis's
+choice), or flows (``priority="flow"``: jump only once the flow set is left).  A dwell
+time τ forbids a jump sooner than τ after the previous one — unless the state has left
+the flow set, where it could not flow anyway (SPEC §5).
+
+Continuous time model: fixed-step RK4 with the displacement per step capped, the mode
+held during a step, and the entry into the jump set located by bisection on the set
+predicate to within ``event_tolerance`` (in displacement), as event location does.
+
+Termination, like HyEQ's: ``reached``/``collision`` from the monitor, ``timeout`` at
+``t_max``, ``zeno`` when more than ``max_consecutive_jumps`` jumps happen without flowing
+in between or more than ``max_jumps`` in all.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Generic, Literal, Protocol, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hybridnav.hybrid.arc import HybridArc, JumpEvent
+
+Q = TypeVar("Q")
+Vec = NDArray[np.float64]
+
+
+class HybridSystem(Protocol[Q]):
+    """What the solver needs: flow map and set, jump map and set, a mode for the record."""
+
+    def flow_map(self, x: Vec, q: Q) -> Vec:
+        """ẋ = f(x, q)."""
+        ...
+
+    def in_flow_set(self, x: Vec, q: Q) -> bool:
+        """(x, q) ∈ C."""
+        ...
+
+    def in_jump_set(self, x: Vec, q: Q) -> bool:
+        """(x, q) ∈ D."""
+        ...
+
+    def jump_map(self, x: Vec, q: Q) -> Q:
+        """q⁺ = g(x, q) (x is not changed by a jump in these controllers)."""
+        ...
+
+    def mode(self, q: Q) -> int:
+        """The mode indicator recorded in the arc."""
+        ...
+
+
+@dataclass(frozen=True)
+class SolverConfig:
+    """Settings of the simulation (SPEC §5)."""
+
+    t_max: float = 600.0
+    dt: float = 0.01
+    max_displacement: float | None = None
+    """Upper bound on ‖ẋ‖·h per step (None: only dt bounds the step)."""
+    priority: Literal["jump", "flow"] = "jump"
+    dwell_time: float = 0.0
+    max_consecutive_jumps: int = 8
+    max_jumps: int = 10_000
+    event_tolerance: float = 1e-7
+    """Displacement within which the entry into the jump set is located."""
+
+    def __post_init__(self) -> None:
+        if not (self.t_max > 0.0 and math.isfinite(self.t_max)):
+            raise ValueError(f"t_max must be a finite number > 0, got {self.t_max!r}")
+        if not (self.dt > 0.0 and math.isfinite(self.dt)):
+            raise ValueError(f"dt must be a finite number > 0, got {self.dt!r}")
+        if self.max_displacement is not None and not self.max_displacement > 0.0:
+            raise ValueError("max_displacement must be > 0")
+        if self.priority not in ("jump", "flow"):
+            raise ValueError(f"priority must be 'jump' or 'flow', got {self.priority!r}")
+        if not self.dwell_time >= 0.0:
+            raise ValueError("dwell_time must be ≥ 0")
+        if self.max_consecutive_jumps < 1 or self.max_jumps < 1:
+            raise ValueError("max_consecutive_jumps and max_jumps must be ≥ 1")
+        if not self.event_tolerance > 0.0:
+            raise ValueError("event_tolerance must be > 0")
+
+
+Monitor = Callable[[Vec], tuple[float, str | None]]
+"""Called at every sample: returns (clearance, status to stop with, or None)."""
+
+
+@dataclass(frozen=True)
+class Solution(Generic[Q]):
+    """A hybrid arc and how the simulation ended."""
+
+    arc: HybridArc
+    status: str
+    steps: int
+    neither_events: int
+    """Samples at which the state was in neither the flow set nor the jump set."""
+    wall_time_s: float
+
+
+def _rk4(system: HybridSystem[Q], x: Vec, q: Q, h: float, k1: Vec) -> Vec:
+    k2 = system.flow_map(x + (0.5 * h) * k1, q)
+    k3 = system.flow_map(x + (0.5 * h) * k2, q)
+    k4 = system.flow_map(x + h * k3, q)
+    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def simulate(
+    system: HybridSystem[Q],
+    x0: Vec,
+    q0: Q,
+    config: SolverConfig,
+    monitor: Monitor,
+    progress: Callable[[float], None] | None = None,
+) -> Solution[Q]:
+    """Solve the hybrid system from (x0, q0); the arc is recorded at every step and jump."""
+    wall0 = time.perf_counter()
+    cfg = config
+    x = np.array(x0, dtype=float)
+    q = q0
+    t = 0.0
+    j = 0
+    ts: list[float] = []
+    js: list[int] = []
+    xs: list[Vec] = []
+    us: list[Vec] = []
+    ms: list[int] = []
+    qs: list[Q] = []
+    cs: list[float] = []
+    jumps: list[JumpEvent] = []
+    last_jump_t = -math.inf
+    consecutive = 0
+    neither = 0
+    steps = 0
+    status = "timeout"
+    next_report = 0.0
+
+    f = system.flow_map(x, q)
+    clearance, stop = monitor(x)
+
+    def record() -> None:
+        ts.append(t)
+        js.append(j)
+        xs.append(x.copy())
+        us.append(f.copy())
+        ms.append(system.mode(q))
+        qs.append(q)
+        cs.append(clearance)
+
+    record()
+    while True:
+        if stop is not None:
+            status = stop
+            break
+        if t >= cfg.t_max:
+            status = "timeout"
+            break
+        in_jump = system.in_jump_set(x, q)
+        in_flow = True
+        blocked_by_dwell = False
+        if in_jump:
+            in_flow = system.in_flow_set(x, q)
+            if cfg.priority == "jump":
+                allowed = (t - last_jump_t >= cfg.dwell_time) or not in_flow
+                blocked_by_dwell = not allowed
+            else:
+                allowed = not in_flow
+            if allowed:
+                q_after = system.jump_map(x, q)
+                jumps.append(JumpEvent(len(ts) - 1, t, j, x.copy(), q, q_after))
+                q = q_after
+                j += 1
+                consecutive += 1
+                last_jump_t = t
+                f = system.flow_map(x, q)
+                record()
+                if consecutive > cfg.max_consecutive_jumps or len(jumps) > cfg.max_jumps:
+                    status = "zeno"
+                    break
+                continue
+        elif not system.in_flow_set(x, q):
+            neither += 1
+
+        # -- flow for one step ----------------------------------------------------------
+        h = min(cfg.dt, cfg.t_max - t)
+        speed = float(math.sqrt(float(f @ f)))
+        if cfg.max_displacement is not None and speed * h > cfg.max_displacement:
+            h = cfg.max_displacement / speed
+        if blocked_by_dwell:
+            # stop exactly when the dwell time runs out, so the jump happens on time
+            h = min(h, max(last_jump_t + cfg.dwell_time - t, 1e-12))
+        x_new = _rk4(system, x, q, h, f)
+        if not in_jump and system.in_jump_set(x_new, q):
+            lo, hi = 0.0, h
+            while (hi - lo) * speed > cfg.event_tolerance and hi - lo > 1e-15:
+                mid = 0.5 * (lo + hi)
+                x_mid = _rk4(system, x, q, mid, f)
+                if system.in_jump_set(x_mid, q):
+                    hi = mid
+                    x_new = x_mid
+                else:
+                    lo = mid
+            h = hi
+        x = x_new
+        t += h
+        steps += 1
+        consecutive = 0
+        f = system.flow_map(x, q)
+        clearance, stop = monitor(x)
+        record()
+        if progress is not None and t >= next_report:
+            progress(t)
+            next_report = t + 0.01 * cfg.t_max
+
+    arc = HybridArc(
+        t=np.asarray(ts, dtype=float),
+        j=np.asarray(js, dtype=np.int64),
+        x=np.asarray(xs, dtype=float),
+        u=np.asarray(us, dtype=float),
+        m=np.asarray(ms, dtype=np.int64),
+        q=tuple(qs),
+        clearance=np.asarray(cs, dtype=float),
+        jumps=tuple(jumps),
+    )
+    return Solution(arc, status, steps, neither, time.perf_counter() - wall0)

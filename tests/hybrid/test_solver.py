@@ -1,0 +1,157 @@
+"""The hybrid solver on small systems whose solutions are known in closed form."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hybridnav.hybrid.solver import SolverConfig, simulate
+
+
+class Line:
+    """ẋ = (1, 0) in mode 0; jump set x1 ≥ a; the jump goes to mode 1, whose flow is 0."""
+
+    def __init__(self, a: float, flow_set_overlap: bool = False) -> None:
+        self.a = a
+        self.overlap = flow_set_overlap
+
+    def flow_map(self, x: np.ndarray, q: int) -> np.ndarray:
+        return np.array((1.0, 0.0)) if q == 0 else np.array((0.0, 0.0))
+
+    def in_flow_set(self, x: np.ndarray, q: int) -> bool:
+        return q == 1 or x[0] <= self.a or self.overlap
+
+    def in_jump_set(self, x: np.ndarray, q: int) -> bool:
+        return q == 0 and x[0] >= self.a
+
+    def jump_map(self, x: np.ndarray, q: int) -> int:
+        return 1
+
+    def mode(self, q: int) -> int:
+        return q
+
+
+class AlwaysJump:
+    """Every state is in the jump set and the flow set: jump priority chatters forever."""
+
+    def flow_map(self, x: np.ndarray, q: int) -> np.ndarray:
+        return np.array((0.1, 0.0))
+
+    def in_flow_set(self, x: np.ndarray, q: int) -> bool:
+        return True
+
+    def in_jump_set(self, x: np.ndarray, q: int) -> bool:
+        return True
+
+    def jump_map(self, x: np.ndarray, q: int) -> int:
+        return 1 - q
+
+    def mode(self, q: int) -> int:
+        return q
+
+
+class NeverFlow(AlwaysJump):
+    """Jump set everywhere, flow set nowhere: even a dwell time cannot stop the jumps."""
+
+    def in_flow_set(self, x: np.ndarray, q: int) -> bool:
+        return False
+
+
+def no_stop(x: np.ndarray) -> tuple[float, str | None]:
+    return math.inf, None
+
+
+def test_entry_into_the_jump_set_is_located_by_bisection() -> None:
+    cfg = SolverConfig(t_max=2.0, dt=0.3, event_tolerance=1e-9)
+    sol = simulate(Line(0.5), np.zeros(2), 0, cfg, no_stop)
+    (jump,) = sol.arc.jumps
+    assert jump.x[0] == pytest.approx(0.5, abs=2e-9)
+    assert jump.x[0] >= 0.5
+    assert jump.t == pytest.approx(0.5, abs=2e-9)
+    # hybrid time domain: the jump appears as two rows with equal t and consecutive j
+    i = jump.index
+    assert sol.arc.t[i] == sol.arc.t[i + 1]
+    assert sol.arc.j[i + 1] == sol.arc.j[i] + 1
+    assert sol.arc.m[i] == 0 and sol.arc.m[i + 1] == 1
+    assert sol.status == "timeout"
+    assert sol.arc.t[-1] == pytest.approx(2.0)
+
+
+def test_displacement_cap_bounds_every_step() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.5, max_displacement=0.01)
+    sol = simulate(Line(10.0), np.zeros(2), 0, cfg, no_stop)
+    steps = np.linalg.norm(np.diff(sol.arc.x, axis=0), axis=1)
+    assert steps.max() <= 0.01 + 1e-12
+    assert sol.steps >= 100
+
+
+def test_jump_priority_chatter_ends_as_zeno() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.1, max_consecutive_jumps=5)
+    sol = simulate(AlwaysJump(), np.zeros(2), 0, cfg, no_stop)
+    assert sol.status == "zeno"
+    assert len(sol.arc.jumps) == 6
+    assert sol.arc.t[-1] == 0.0
+
+
+def test_dwell_time_separates_jumps() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.01, dwell_time=0.1)
+    sol = simulate(AlwaysJump(), np.zeros(2), 0, cfg, no_stop)
+    assert sol.status == "timeout"
+    times = np.array([e.t for e in sol.arc.jumps])
+    assert len(times) == 10
+    assert np.all(np.diff(times) >= 0.1 - 1e-12)
+    # the dwell time is not overshot: jumps happen as soon as it runs out
+    assert np.allclose(np.diff(times), 0.1, atol=1e-9)
+
+
+def test_dwell_time_never_blocks_a_jump_outside_the_flow_set() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.01, dwell_time=0.5, max_consecutive_jumps=4)
+    sol = simulate(NeverFlow(), np.zeros(2), 0, cfg, no_stop)
+    assert sol.status == "zeno"
+
+
+def test_flow_priority_flows_while_in_the_flow_set() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.01, priority="flow")
+    sol = simulate(Line(0.5, flow_set_overlap=True), np.zeros(2), 0, cfg, no_stop)
+    assert sol.arc.jumps == ()
+    assert sol.arc.x[-1, 0] == pytest.approx(1.0)
+
+
+def test_monitor_stops_the_run() -> None:
+    def stop_at(x: np.ndarray) -> tuple[float, str | None]:
+        return 0.0, ("reached" if x[0] >= 0.3 else None)
+
+    sol = simulate(Line(10.0), np.zeros(2), 0, SolverConfig(t_max=5.0, dt=0.01), stop_at)
+    assert sol.status == "reached"
+    assert sol.arc.x[-1, 0] == pytest.approx(0.3, abs=0.011)
+
+
+def test_rk4_is_fourth_order_on_a_rotation() -> None:
+    class Rotation(Line):
+        def flow_map(self, x: np.ndarray, q: int) -> np.ndarray:
+            return np.array((-x[1], x[0]))
+
+    errors = []
+    for dt in (0.1, 0.05):
+        sol = simulate(Rotation(1e9), np.array((1.0, 0.0)), 0, SolverConfig(1.0, dt), no_stop)
+        errors.append(abs(sol.arc.x[-1, 0] - math.cos(1.0)))
+    assert errors[0] / errors[1] > 12.0  # 2**4 = 16 for a fourth-order method
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"t_max": 0.0},
+        {"dt": -1.0},
+        {"dt": math.nan},
+        {"priority": "sideways"},
+        {"dwell_time": -0.1},
+        {"max_jumps": 0},
+        {"max_displacement": 0.0},
+    ],
+)
+def test_bad_config_is_refused(kwargs: dict[str, object]) -> None:
+    with pytest.raises(ValueError):
+        SolverConfig(**kwargs)  # type: ignore[arg-type]
