@@ -1,0 +1,461 @@
+"""The ``hybridnav`` command line: ``run``, ``check``, ``list``.
+
+Exit statuses (INTERFACE.md): 0 every run reached the target without collision; 1 the
+scenario ran and some run did not; 2 the input or the call was invalid, with a one-line
+message ``hybridnav: error: <file>: <key>: <rule>`` on standard error and no traceback.
+Only invalid input (:class:`~hybridnav.errors.HybridnavError`, unreadable files) is
+turned into status 2; any other exception is a bug and propagates.
+
+With ``--json`` standard output holds exactly one JSON object; progress bars, logs and
+the list of written files go to standard error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import os
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+
+from hybridnav import __version__
+from hybridnav.errors import HybridnavError, ParameterError, ScenarioError
+
+if TYPE_CHECKING:
+    from hybridnav.scenario import Scenario
+
+__all__ = ["main"]
+
+PROG = "hybridnav"
+EXIT_OK = 0
+EXIT_FAILED_RUN = 1
+EXIT_INVALID = 2
+
+_log = logging.getLogger("hybridnav.cli")
+
+
+# --------------------------------------------------------------------------------------
+# Output helpers.
+# --------------------------------------------------------------------------------------
+
+
+def _jsonable(obj: Any) -> Any:
+    """Plain JSON values: numpy scalars and arrays, tuples, paths; NaN and ±inf -> null.
+
+    JSON has no NaN or Infinity (``json.loads`` of other tools refuses them), so a
+    non-finite number — e.g. the clearance of a world without obstacles — becomes null.
+    """
+    if isinstance(obj, Mapping):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, bool) or obj is None or isinstance(obj, (str, int)):
+        return obj
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, Path):
+        return str(obj)
+    tolist = getattr(obj, "tolist", None)
+    if callable(tolist):  # numpy scalar or array
+        return _jsonable(tolist())
+    return str(obj)
+
+
+def _dump_json(obj: Any, out: IO[str]) -> None:
+    out.write(json.dumps(_jsonable(obj), indent=2, allow_nan=False, ensure_ascii=False))
+    out.write("\n")
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe (``hybridnav ... | head``): send the rest to /dev/null.
+
+    Python's recommended handling: without it the interpreter reports the pipe again
+    when it flushes standard output at exit.
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout has no file descriptor (e.g. captured)
+        pass
+
+
+def _fmt(v: Any, digits: int = 4) -> str:
+    """A number for a table: compact, '-' for missing, 'inf' for infinities."""
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "-"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return f"{v:.{digits}g}"
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_fmt(x, digits) for x in v) + ")"
+    return str(v)
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], right: Sequence[bool]) -> str:
+    """A plain-text table with aligned columns."""
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(
+            c.rjust(w) if r else c.ljust(w) for c, w, r in zip(cells, widths, right, strict=True)
+        ).rstrip()
+
+    out = [line(headers), line(["-" * w for w in widths])]
+    out.extend(line(r) for r in rows)
+    return "\n".join(out)
+
+
+# --------------------------------------------------------------------------------------
+# Progress.
+# --------------------------------------------------------------------------------------
+
+
+class _Progress:
+    """A tqdm bar on standard error fed by the runner's ``progress(done, total)`` calls.
+
+    ``delay=1.0``: runs shorter than a second show no bar at all.
+    """
+
+    def __init__(self, enabled: bool, desc: str) -> None:
+        self._bar: Any = None
+        if enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(
+                total=None,
+                desc=desc,
+                delay=1.0,
+                file=sys.stderr,
+                leave=False,
+                dynamic_ncols=True,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total_fmt} runs "
+                "[{elapsed}<{remaining}]",
+            )
+
+    def __call__(self, done: float, total: float) -> None:
+        bar = self._bar
+        if bar is None:
+            return
+        if bar.total != total:
+            bar.total = total
+        step = done - bar.n
+        if step >= 0:
+            bar.update(step)
+        else:  # the runner restarted its count: follow it
+            bar.n = done
+            bar.refresh()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+# --------------------------------------------------------------------------------------
+# Commands.
+# --------------------------------------------------------------------------------------
+
+
+def _load(arg: str) -> Scenario:
+    from hybridnav.scenario import load_scenario
+
+    return load_scenario(arg)
+
+
+def _summary(result_json: Mapping[str, Any]) -> str:
+    """The human summary of a run: one row per start, then one line for all."""
+    runs = list(result_json.get("runs", []))
+    headers = ["#", "start", "status", "time [s]", "jumps", "min clearance [m]", "path length [m]"]
+    rows = [
+        [
+            str(i),
+            _fmt(r.get("start"), 4),
+            str(r.get("status")),
+            _fmt(r.get("time"), 5),
+            _fmt(r.get("jumps")),
+            _fmt(r.get("min_clearance"), 4),
+            _fmt(r.get("path_length"), 5),
+        ]
+        for i, r in enumerate(runs)
+    ]
+    right = [True, False, False, True, True, True, True]
+    reached = sum(1 for r in runs if r.get("reached"))
+    collided = sum(1 for r in runs if r.get("collided"))
+    tail = (
+        f"{result_json.get('scenario')}: {reached}/{len(runs)} reached the target, "
+        f"{collided} collision{'s' if collided != 1 else ''}, "
+        f"min clearance {_fmt(result_json.get('min_clearance'), 4)} m"
+    )
+    return _table(headers, rows, right) + "\n" + tail
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from hybridnav.runner import run_scenario
+
+    scenario = _load(args.scenario)
+    label = args.scenario
+    out_dir = Path(args.out) if args.out is not None else None
+    if out_dir is not None:  # fail before the runs, not after them
+        out_dir.mkdir(parents=True, exist_ok=True)
+    show_bar = not args.quiet and not (args.json and not sys.stderr.isatty())
+    progress = _Progress(show_bar, scenario.name)
+    try:
+        try:
+            result = run_scenario(scenario, progress=progress)
+        finally:
+            progress.close()
+    except ParameterError as e:
+        raise _as_scenario_error(e, label) from None
+    status = EXIT_OK if result.all_ok else EXIT_FAILED_RUN
+    result_json = result.to_json_dict()
+    try:
+        if args.json:
+            _dump_json(result_json, sys.stdout)
+        else:
+            print(_summary(result_json), flush=True)
+    except BrokenPipeError:  # the reader went away; the figures and the status still count
+        _silence_stdout()
+    if out_dir is not None:
+        log = sys.stderr if args.json else sys.stdout
+        try:
+            _write_figures(scenario, result, out_dir, log)
+        except BrokenPipeError:
+            _silence_stdout()
+    return status
+
+
+def _write_figures(scenario: Scenario, result: Any, out_dir: Path, log: IO[str]) -> None:
+    from hybridnav.viz import write_run_figures
+
+    written = write_run_figures(scenario, result, out_dir)
+    for p in written:
+        print(f"wrote {p}", file=log)
+
+
+def _as_scenario_error(e: ParameterError, label: str) -> ScenarioError:
+    from hybridnav.scenario import parameter_error_to_scenario_error
+
+    return parameter_error_to_scenario_error(e, label)
+
+
+def _check_report(scenario: Scenario) -> dict[str, Any]:
+    """What the scenario's controller derives from it (r̄, r̄s, ranges, values)."""
+    if scenario.controller_type == "hybrid_convex_2d":
+        from hybridnav.control.convex2d import check_report
+
+        return check_report(
+            scenario.world,
+            scenario.radius,
+            scenario.safety_margin,
+            scenario.controller_params,
+            scenario.starts_centered,
+        )
+    return {"controller": scenario.controller_type}  # pragma: no cover - only one type yet
+
+
+def _scenario_summary(scenario: Scenario) -> dict[str, Any]:
+    return {
+        "scenario": scenario.name,
+        "description": scenario.description,
+        "file": str(scenario.source) if scenario.source is not None else None,
+        "dimension": scenario.dimension,
+        "target": list(scenario.target),
+        "robot": {
+            "radius": scenario.radius,
+            "model": scenario.model,
+            "max_speed": scenario.max_speed,
+            "starts": [list(s) for s in scenario.starts],
+        },
+        "obstacles": len(scenario.world.obstacles),
+        "bounded_workspace": scenario.world.workspace is not None,
+        "controller": {
+            "type": scenario.controller_type,
+            "safety_margin": scenario.safety_margin,
+            **dict(scenario.controller_params),
+        },
+        "sensing": {"type": scenario.sensing.type},
+        "simulation": {
+            "t_max": scenario.simulation.t_max,
+            "dt": scenario.simulation.dt,
+            "control_rate": scenario.simulation.control_rate,
+            "goal_tolerance": scenario.simulation.goal_tolerance,
+        },
+    }
+
+
+def _print_report(summary: Mapping[str, Any], report: Mapping[str, Any], out: IO[str]) -> None:
+    print(f"{summary['scenario']}: valid", file=out)
+    if summary.get("description"):
+        print(f"  {summary['description']}", file=out)
+    robot = summary["robot"]
+    print(
+        f"  dimension {summary['dimension']}, target {_fmt(summary['target'])}, "
+        f"{summary['obstacles']} obstacles, "
+        f"{'bounded' if summary['bounded_workspace'] else 'unbounded'} workspace",
+        file=out,
+    )
+    print(
+        f"  robot radius {_fmt(robot['radius'])}, model {robot['model']}, "
+        f"{len(robot['starts'])} start{'s' if len(robot['starts']) != 1 else ''}",
+        file=out,
+    )
+    print(f"  controller {summary['controller']['type']}", file=out)
+    print("derived:", file=out)
+    _print_mapping(report, out, indent=2)
+
+
+def _print_mapping(m: Mapping[str, Any], out: IO[str], indent: int) -> None:
+    pad = " " * indent
+    for k, v in m.items():
+        if isinstance(v, Mapping):
+            print(f"{pad}{k}:", file=out)
+            _print_mapping(v, out, indent + 2)
+        elif (
+            isinstance(v, (list, tuple))
+            and len(v) == 2
+            and k in ("safety_margin", "gamma", "gamma_s", "gamma_a", "kappa")
+            and indent > 2
+        ):
+            print(f"{pad}{k}: ({_fmt(v[0])}, {_fmt(v[1])})", file=out)
+        elif isinstance(v, (list, tuple)) and v and isinstance(v[0], (list, tuple)):
+            print(f"{pad}{k}:", file=out)
+            for i, item in enumerate(v):
+                print(f"{pad}  [{i}] {_fmt(item)}", file=out)
+        else:
+            print(f"{pad}{k}: {_fmt(v)}", file=out)
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    scenario = _load(args.scenario)
+    label = args.scenario
+    try:
+        report = _check_report(scenario)
+    except ParameterError as e:
+        raise _as_scenario_error(e, label) from None
+    summary = _scenario_summary(scenario)
+    if args.json:
+        _dump_json({**summary, "valid": True, "derived": report}, sys.stdout)
+    else:
+        _print_report(summary, report, sys.stdout)
+    return EXIT_OK
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from hybridnav.scenario import list_scenarios
+
+    items = list_scenarios()
+    if args.json:
+        _dump_json([{"name": n, "description": d} for n, d in items], sys.stdout)
+        return EXIT_OK
+    width = max((len(n) for n, _ in items), default=0)
+    for name, desc in items:
+        print(f"{name.ljust(width)}  {desc}".rstrip())
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------------------
+# Parser and entry point.
+# --------------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``hybridnav`` and its subcommands."""
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Hybrid feedback robot navigation (the controllers of the thesis "
+        "'Hybrid feedback for autonomous navigation').",
+        epilog="Exit status: 0 every run reached the target without collision; 1 it ran "
+        "and some run did not; 2 the input or the call was invalid.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument(
+        "-v", "--verbose", action="count", default=0, help="log more (on standard error)"
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    scen_help = "a scenario file (YAML) or the name of a shipped scenario (see: hybridnav list)"
+    p_run = sub.add_parser(
+        "run",
+        help="run every start of a scenario",
+        description="Run every start of a scenario and summarise the runs.",
+    )
+    p_run.add_argument("scenario", metavar="SCENARIO", help=scen_help)
+    p_run.add_argument("--out", metavar="DIR", help="write the figures (PNG) into DIR")
+    p_run.add_argument(
+        "--json",
+        action="store_true",
+        help="print exactly one JSON object on standard output (the INTERFACE.md result)",
+    )
+    p_run.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p_run.set_defaults(func=_cmd_run)
+
+    p_check = sub.add_parser(
+        "check",
+        help="validate a scenario and print what it derives, without running it",
+        description="Validate a scenario and print what its controller derives from it "
+        "(r̄, r̄s, the admissible parameter ranges, the chosen values), without running it.",
+    )
+    p_check.add_argument("scenario", metavar="SCENARIO", help=scen_help)
+    p_check.add_argument("--json", action="store_true", help="print one JSON object")
+    p_check.set_defaults(func=_cmd_check)
+
+    p_list = sub.add_parser(
+        "list",
+        help="list the shipped scenarios",
+        description="List the scenarios shipped with hybridnav, with their descriptions.",
+    )
+    p_list.add_argument("--json", action="store_true", help="print one JSON array")
+    p_list.set_defaults(func=_cmd_list)
+    return parser
+
+
+def _error(message: str) -> int:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return EXIT_INVALID
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``hybridnav`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, or a usage error (argparse printed it)
+        code = e.code
+        return code if isinstance(code, int) else (EXIT_OK if code is None else EXIT_INVALID)
+    if args.verbose:
+        logging.basicConfig(
+            level=logging.DEBUG if args.verbose > 1 else logging.INFO,
+            stream=sys.stderr,
+            format="%(name)s: %(message)s",
+        )
+    func: Callable[[argparse.Namespace], int] | None = getattr(args, "func", None)
+    if func is None:
+        parser.print_help(sys.stderr)
+        return EXIT_INVALID
+    try:
+        return func(args)
+    except BrokenPipeError:  # check/list output cut short by the reader (| head)
+        _silence_stdout()
+        return EXIT_OK
+    except HybridnavError as e:
+        return _error(str(e))
+    except OSError as e:  # e.g. --out into a place that cannot be written
+        where = f"{e.filename}: " if e.filename else ""
+        return _error(f"{where}{e.strerror or e}")
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1106 @@
+"""The scenario file format of INTERFACE.md: YAML in, a checked :class:`Scenario` out.
+
+A scenario file is validated here, once, at the edge: everything past
+:func:`load_scenario` works with plain, already-checked values.  Validation runs in
+stages, and the first violation found is raised as a
+:class:`~hybridnav.errors.ScenarioError` naming the file, the dotted key
+(``obstacles[2].disk.radius``, ``robot.starts[1]``, ``controller.gamma``) and the rule:
+
+1. YAML syntax (with line and column) and duplicate keys;
+2. the schema (pydantic models with ``extra="forbid"`` and strict types — a string where
+   a number belongs is refused, so is ``.inf``);
+3. rules between keys: the dimension and the length of every coordinate vector, one
+   shape key per obstacle, ``start`` xor ``starts``, keys that only apply to another
+   model, sensor or controller, what this version does not implement yet;
+4. the geometry: each shape is built (its constructor's ``ValueError`` is reported at
+   that obstacle), the world is translated so the target is the origin, and no start
+   and no target may lie inside an obstacle or outside the workspace;
+5. the controller's own rules, for every start (``params_for_start`` of the controller
+   module: Assumption 3.1, the admissible ranges of rs, γ, γs, γa, starts in W_ra).
+
+Shipped scenarios live in the package (``hybridnav/scenarios/*.yaml``) and are loaded by
+name: ``load_scenario("fig3-7")``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+import types
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from importlib.resources.abc import Traversable
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args, get_origin
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from hybridnav.errors import ParameterError, ScenarioError
+
+if TYPE_CHECKING:  # the world (and geometry, numba) is imported only when a file is built
+    from hybridnav.world import World
+
+__all__ = [
+    "AVAILABLE_CONTROLLERS",
+    "CONTROLLER_TYPES",
+    "FrozenMapping",
+    "Scenario",
+    "SensingSpec",
+    "SimulationSpec",
+    "list_scenarios",
+    "load_scenario",
+    "parse_scenario",
+    "shipped_scenario_path",
+]
+
+# --------------------------------------------------------------------------------------
+# What this version implements.  Every key of INTERFACE.md parses; these decide which
+# values are refused as "not available yet".
+# --------------------------------------------------------------------------------------
+
+CONTROLLER_TYPES: Mapping[str, int | None] = types.MappingProxyType(
+    {
+        "hybrid_convex_2d": 2,
+        "hybrid_nonconvex_2d": 2,
+        "hybrid_convex_3d": 3,
+        "hybrid_sphere_3d": 3,
+        "apf": None,
+        "navigation_function": None,
+        "separating_hyperplane": None,
+    }
+)
+"""Every controller type INTERFACE.md names, with its dimension (None: 2D and 3D)."""
+
+AVAILABLE_CONTROLLERS = frozenset({"hybrid_convex_2d"})
+"""The controller types this version can run."""
+
+AVAILABLE_SENSING = frozenset({"map"})
+"""The sensing types this version can run."""
+
+AVAILABLE_MODELS = frozenset({"single_integrator"})
+"""The robot models this version can run."""
+
+SAMPLED_DATA_AVAILABLE = False
+"""Whether this version runs the sampled-data time model (``simulation.control_rate``)."""
+
+SHAPES_2D = ("polygon", "disk", "ellipse", "box")
+SHAPES_3D = ("sphere", "ellipsoid", "polytope", "box")
+OBSTACLE_SHAPES = ("polygon", "disk", "ellipse", "box", "sphere", "ellipsoid", "polytope")
+WORKSPACE_SHAPES = ("box", "polygon", "sphere")
+
+TOP_LEVEL_KEYS = (
+    "name",
+    "description",
+    "dimension",
+    "target",
+    "robot",
+    "workspace",
+    "obstacles",
+    "controller",
+    "sensing",
+    "simulation",
+)
+
+_FILE_KEY = "file"
+"""The key of errors about the file as a whole (missing, unreadable)."""
+_TOP_KEY = "(top level)"
+"""The key of errors about the document as a whole (empty, not a mapping)."""
+
+# --------------------------------------------------------------------------------------
+# The schema.
+# --------------------------------------------------------------------------------------
+
+Number = Annotated[float, Field(allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Vector = list[Number]
+Points = Annotated[list[Vector], Field(min_length=3)]
+
+
+class _Model(BaseModel):
+    """Base of the schema: unknown keys refused, no type coercion, immutable."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+class _OneOf(_Model):
+    """A mapping that must hold exactly one of its (optional) keys: a shape choice."""
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> _OneOf:
+        given = [k for k in type(self).model_fields if k in self.model_fields_set]
+        empty = [k for k in given if getattr(self, k) is None]
+        if empty:
+            raise ValueError(f"{empty[0]!r} is empty")
+        names = ", ".join(type(self).model_fields)
+        if not given:
+            raise ValueError(f"needs exactly one shape key: one of {names}")
+        if len(given) > 1:
+            raise ValueError(
+                f"has {len(given)} shape keys ({', '.join(given)}); give exactly one per item"
+                " (one list item per shape)"
+            )
+        return self
+
+    def choice(self) -> tuple[str, Any]:
+        """The one shape key given and its value."""
+        for k in type(self).model_fields:
+            v = getattr(self, k)
+            if v is not None:
+                return k, v
+        raise AssertionError("validated to hold one shape")  # pragma: no cover
+
+
+class BoxModel(_Model):
+    """``box: {min: [...], max: [...]}``: axis-aligned, 2D or 3D."""
+
+    min: Vector
+    max: Vector
+
+
+class DiskModel(_Model):
+    """``disk: {center: [x, y], radius: R}``."""
+
+    center: Vector
+    radius: Positive
+
+
+class EllipseModel(_Model):
+    """``ellipse: {center: [x, y], semi_axes: [a, b], angle_deg: θ}``."""
+
+    center: Vector
+    semi_axes: list[Positive]
+    angle_deg: Number = 0.0
+
+
+class SphereModel(_Model):
+    """``sphere: {center: [x, y, z], radius: R}`` (3D)."""
+
+    center: Vector
+    radius: Positive
+
+
+class EllipsoidModel(_Model):
+    """``ellipsoid: {center: [x, y, z], semi_axes: [a, b, c]}`` (3D)."""
+
+    center: Vector
+    semi_axes: list[Positive]
+
+
+class PolytopeModel(_Model):
+    """``polytope: {vertices: [[x, y, z], ...]}``: the convex hull of the points (3D)."""
+
+    vertices: Annotated[list[Vector], Field(min_length=4)]
+
+
+class ObstacleModel(_OneOf):
+    """One item of ``obstacles``: exactly one shape key."""
+
+    polygon: Points | None = None
+    disk: DiskModel | None = None
+    ellipse: EllipseModel | None = None
+    box: BoxModel | None = None
+    sphere: SphereModel | None = None
+    ellipsoid: EllipsoidModel | None = None
+    polytope: PolytopeModel | None = None
+
+
+class WorkspaceModel(_OneOf):
+    """``workspace``: a bounded region, exactly one shape key."""
+
+    box: BoxModel | None = None
+    polygon: Points | None = None
+    sphere: SphereModel | None = None
+
+
+class RobotModel(_Model):
+    """``robot``: body radius, start(s), kinematic model."""
+
+    radius: NonNegative
+    start: Vector | None = None
+    starts: list[Vector] | None = None
+    model: Literal["single_integrator", "unicycle"] = "single_integrator"
+    heading_deg: Number | None = None
+    max_speed: Positive | None = None
+    max_turn_rate: Positive | None = None
+
+
+class ControllerModel(_Model):
+    """``controller``: its type, rs, and type-specific keys (checked per type)."""
+
+    model_config = ConfigDict(extra="allow", strict=True, frozen=True)
+
+    type: str
+    safety_margin: Positive | None = None
+
+
+class Convex2DKeys(_Model):
+    """The keys ``type: hybrid_convex_2d`` takes besides ``type`` and ``safety_margin``."""
+
+    gamma: Positive | None = None
+    gamma_s: Positive | None = None
+    gamma_a: Positive | None = None
+    kappa: Positive | None = None
+    s: Vector | None = None
+    dwell_time: NonNegative | None = None
+    max_jumps: Annotated[int, Field(ge=1)] | None = None
+
+
+CONTROLLER_KEY_MODELS: Mapping[str, type[_Model]] = types.MappingProxyType(
+    {"hybrid_convex_2d": Convex2DKeys}
+)
+"""The schema of the type-specific keys of each available controller."""
+
+
+class SensingModel(_Model):
+    """``sensing``: exact map or a LiDAR model."""
+
+    type: Literal["map", "lidar"] = "map"
+    range: Positive | None = None
+    resolution_deg: Positive | None = None
+    elevation_resolution_deg: Positive | None = None
+    noise_std: NonNegative = 0.0
+    seed: Annotated[int, Field(ge=0)] = 0
+
+
+class SimulationModel(_Model):
+    """``simulation``: horizon, step, time model, goal tolerance."""
+
+    t_max: Positive = 600.0
+    dt: Positive = 0.01
+    control_rate: Positive | None = None
+    goal_tolerance: Positive = 0.05
+
+
+class ScenarioFile(_Model):
+    """The whole document, key for key as INTERFACE.md (plus ``description``)."""
+
+    name: Annotated[str, Field(min_length=1)] | None = None
+    description: str | None = None
+    dimension: Literal[2, 3] | None = None
+    target: Vector | None = None
+    robot: RobotModel
+    workspace: WorkspaceModel | None = None
+    obstacles: list[ObstacleModel] | None = None
+    controller: ControllerModel
+    sensing: SensingModel | None = None
+    simulation: SimulationModel | None = None
+
+
+# --------------------------------------------------------------------------------------
+# The checked result.
+# --------------------------------------------------------------------------------------
+
+
+class FrozenMapping(Mapping[str, Any]):
+    """A read-only, picklable mapping (``types.MappingProxyType`` cannot be pickled,
+    and a Scenario must travel to worker processes)."""
+
+    __slots__ = ("_data",)
+    _data: dict[str, Any]
+
+    def __init__(self, items: Mapping[str, Any] | Iterable[tuple[str, Any]] = ()) -> None:
+        object.__setattr__(self, "_data", dict(items))
+
+    def __getitem__(self, key: str) -> Any:
+        return self._data[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("FrozenMapping is read-only")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (FrozenMapping, (self._data,))
+
+    def __repr__(self) -> str:
+        return f"FrozenMapping({self._data!r})"
+
+
+@dataclass(frozen=True)
+class SimulationSpec:
+    """``simulation``: t_max and dt in seconds, control_rate in Hz (None: continuous)."""
+
+    t_max: float = 600.0
+    dt: float = 0.01
+    control_rate: float | None = None
+    goal_tolerance: float = 0.05
+
+
+@dataclass(frozen=True)
+class SensingSpec:
+    """``sensing``: ``map`` (exact geometry) or ``lidar`` (range Rs, beam spacing, noise)."""
+
+    type: str = "map"
+    range: float | None = None
+    resolution_deg: float | None = None
+    noise_std: float = 0.0
+    seed: int = 0
+    elevation_resolution_deg: float | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario.
+
+    ``world`` is in the target frame (translated by −target, so the target is the
+    origin); ``target`` and ``starts`` are in the user's frame.  ``safety_margin`` is rs
+    as given, or the controller's default when the file leaves it out.
+    ``controller_params`` holds the thesis-named keys the file gave (not the defaults),
+    with vectors as tuples.
+    """
+
+    name: str
+    dimension: int
+    target: tuple[float, ...]
+    world: World
+    """The obstacles and workspace, translated so the target is the origin."""
+    radius: float
+    starts: tuple[tuple[float, ...], ...]
+    model: str
+    max_speed: float | None
+    controller_type: str
+    safety_margin: float
+    controller_params: Mapping[str, Any] = field(hash=False)
+    sensing: SensingSpec = field(default_factory=SensingSpec)
+    simulation: SimulationSpec = field(default_factory=SimulationSpec)
+    source: Path | None = None
+    description: str = ""
+
+    @property
+    def starts_centered(self) -> tuple[tuple[float, ...], ...]:
+        """The starts in the target frame: each start minus the target."""
+        return tuple(tuple(a - b for a, b in zip(s, self.target, strict=True)) for s in self.starts)
+
+
+# --------------------------------------------------------------------------------------
+# YAML with duplicate-key detection and line lookup.
+# --------------------------------------------------------------------------------------
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                continue
+            key = self.construct_object(key_node, deep=deep)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    f"key {key!r} given twice in one mapping (first at line {seen[key]})",
+                    key_node.start_mark,
+                )
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
+def _read_yaml(text: str, file: str) -> tuple[Any, yaml.Node | None]:
+    """The document's data and its node tree (for line numbers)."""
+    loader = _StrictLoader(text)
+    try:
+        node = loader.get_single_node()
+        data = loader.construct_document(node) if node is not None else None
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else _TOP_KEY
+        what = e.problem or e.context or "invalid YAML"
+        raise ScenarioError(file, where, f"invalid YAML: {what}") from None
+    except yaml.YAMLError as e:
+        raise ScenarioError(file, _TOP_KEY, f"invalid YAML: {e}") from None
+    finally:
+        loader.dispose()
+    return data, node
+
+
+def _line_of(node: yaml.Node | None, loc: Sequence[str | int]) -> int | None:
+    """The line (1-based) of the deepest node of ``loc`` the document has.
+
+    None when the document lacks even the first key of ``loc`` (a missing top-level key).
+    """
+    if node is None:
+        return None
+    line: int | None = None
+    cur: yaml.Node = node
+    for part in loc:
+        if isinstance(cur, yaml.MappingNode) and isinstance(part, str):
+            for k, v in cur.value:
+                if isinstance(k, yaml.ScalarNode) and k.value == part:
+                    line, cur = k.start_mark.line + 1, v
+                    break
+            else:
+                return line
+        elif isinstance(cur, yaml.SequenceNode) and isinstance(part, int):
+            if not 0 <= part < len(cur.value):
+                return line
+            cur = cur.value[part]
+            line = cur.start_mark.line + 1
+        else:
+            return line
+    return line
+
+
+# --------------------------------------------------------------------------------------
+# Translating pydantic's errors into keys and rules.
+# --------------------------------------------------------------------------------------
+
+
+def dotted(loc: Sequence[str | int]) -> str:
+    """``("obstacles", 2, "disk", "radius")`` -> ``"obstacles[2].disk.radius"``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out or _TOP_KEY
+
+
+def _unwrap(tp: Any) -> Any:
+    """Strip Annotated and Optional from an annotation."""
+    while True:
+        origin = get_origin(tp)
+        if origin is Annotated:
+            tp = get_args(tp)[0]
+        elif origin in (Union, types.UnionType):
+            args = [a for a in get_args(tp) if a is not type(None)]
+            if len(args) != 1:
+                return tp
+            tp = args[0]
+        else:
+            return tp
+
+
+def _model_at(root: type[BaseModel], loc: Sequence[str | int]) -> type[BaseModel] | None:
+    """The schema model that validates the mapping at ``loc`` (None if not a model)."""
+    tp: Any = root
+    for part in loc:
+        tp = _unwrap(tp)
+        if isinstance(part, int):
+            if get_origin(tp) is not list:
+                return None
+            tp = get_args(tp)[0]
+        else:
+            if not (isinstance(tp, type) and issubclass(tp, BaseModel)):
+                return None
+            f = tp.model_fields.get(part)
+            if f is None:
+                return None
+            tp = f.annotation
+    tp = _unwrap(tp)
+    return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
+
+
+def _describe(value: Any) -> str:
+    """A short description of a YAML value for messages."""
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    return f"a {type(value).__name__}"
+
+
+def _unknown_key_rule(key: str, allowed: Sequence[str], what: str, where: str = "") -> str:
+    near = difflib.get_close_matches(key, allowed, n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    return f"unknown {what} {key!r}{where}{hint} (expected one of: {', '.join(allowed)})"
+
+
+def _num(v: Any) -> str:
+    """A bound for a message: 0.0 -> 0."""
+    if isinstance(v, float) and v.is_integer():
+        return str(int(v))
+    return repr(v)
+
+
+def _rule(err: Mapping[str, Any], root: type[BaseModel], loc: Sequence[str | int]) -> str:
+    """A readable rule for one pydantic error."""
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    value = err.get("input")
+    if kind == "missing":
+        return "required key is missing"
+    if kind == "extra_forbidden":
+        parent = _model_at(root, loc[:-1])
+        allowed = list(parent.model_fields) if parent is not None else []
+        what = "shape key" if parent in (ObstacleModel, WorkspaceModel) else "key"
+        return _unknown_key_rule(str(loc[-1]), allowed, what)
+    if kind in ("float_type", "float_parsing"):
+        return f"must be a number, got {_describe(value)}"
+    if kind in ("int_type", "int_parsing", "int_from_float"):
+        return f"must be an integer, got {_describe(value)}"
+    if kind == "string_type":
+        return f"must be a string, got {_describe(value)}"
+    if kind == "finite_number":
+        return f"must be a finite number, got {value!r}"
+    if kind == "greater_than":
+        return f"must be greater than {_num(ctx.get('gt'))}, got {value!r}"
+    if kind == "greater_than_equal":
+        return f"must be at least {_num(ctx.get('ge'))}, got {value!r}"
+    if kind == "too_short":
+        n = ctx.get("min_length")
+        if loc and loc[-1] == "name":
+            return "must not be empty"
+        return f"must have at least {n} items, got {ctx.get('actual_length')}"
+    if kind == "string_too_short":
+        return "must not be empty"
+    if kind == "too_long":
+        return f"must have at most {ctx.get('max_length')} items"
+    if kind == "list_type":
+        return f"must be a list, got {_describe(value)}"
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return f"must be a mapping (key: value), got {_describe(value)}"
+    if kind == "literal_error":
+        return f"must be {ctx.get('expected')}, got {_describe(value)}"
+    if kind == "value_error":
+        return str(ctx.get("error", err.get("msg", "invalid value")))
+    return str(err.get("msg", "invalid value"))
+
+
+def _schema_error(
+    e: ValidationError,
+    root: type[BaseModel],
+    file: str,
+    node: yaml.Node | None,
+    prefix: tuple[str | int, ...] = (),
+) -> ScenarioError:
+    """The first error of a ValidationError as a ScenarioError."""
+    errs = e.errors()
+    err = errs[0]
+    loc = tuple(err["loc"])
+    rule = _rule(err, root, loc)
+    if len(errs) > 1:
+        rule += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
+    full = prefix + loc
+    return ScenarioError(file, dotted(full), rule, line=_line_of(node, full))
+
+
+# --------------------------------------------------------------------------------------
+# From the validated file to a Scenario.
+# --------------------------------------------------------------------------------------
+
+
+class _Checker:
+    """Raises ScenarioErrors that point at a key of one file."""
+
+    def __init__(self, file: str, node: yaml.Node | None) -> None:
+        self.file = file
+        self.node = node
+
+    def error(self, loc: tuple[str | int, ...], rule: str) -> ScenarioError:
+        return ScenarioError(self.file, dotted(loc), rule, line=_line_of(self.node, loc))
+
+
+def _vectors(doc: ScenarioFile) -> Iterator[tuple[tuple[str | int, ...], list[float]]]:
+    """Every coordinate vector of the document with its key, in document order."""
+    if doc.target is not None:
+        yield ("target",), doc.target
+    if doc.robot.start is not None:
+        yield ("robot", "start"), doc.robot.start
+    for i, s in enumerate(doc.robot.starts or []):
+        yield ("robot", "starts", i), s
+    if doc.workspace is not None:
+        kind, spec = doc.workspace.choice()
+        yield from _shape_vectors(("workspace", kind), kind, spec)
+    for i, item in enumerate(doc.obstacles or []):
+        kind, spec = item.choice()
+        yield from _shape_vectors(("obstacles", i, kind), kind, spec)
+
+
+def _shape_vectors(
+    loc: tuple[str | int, ...], kind: str, spec: Any
+) -> Iterator[tuple[tuple[str | int, ...], list[float]]]:
+    if kind == "polygon":
+        for j, p in enumerate(spec):
+            yield (*loc, j), p
+    elif kind == "polytope":
+        for j, p in enumerate(spec.vertices):
+            yield (*loc, "vertices", j), p
+    elif kind == "box":
+        yield (*loc, "min"), spec.min
+        yield (*loc, "max"), spec.max
+    else:
+        yield (*loc, "center"), spec.center
+        if kind in ("ellipse", "ellipsoid"):
+            yield (*loc, "semi_axes"), spec.semi_axes
+
+
+def _dimension(doc: ScenarioFile, chk: _Checker) -> int:
+    """The scenario's dimension, given or inferred, with every vector checked against it.
+
+    Without a ``dimension`` key it is the length of the (first) start.
+    """
+    first_loc: tuple[str | int, ...]
+    first: Sequence[float]
+    if doc.robot.start is not None:
+        first_loc, first = ("robot", "start"), doc.robot.start
+    elif doc.robot.starts:
+        first_loc, first = ("robot", "starts", 0), doc.robot.starts[0]
+    else:
+        first_loc, first = next(iter(_vectors(doc)), (("robot",), [0.0, 0.0]))
+    dim: int
+    if doc.dimension is not None:
+        dim, source = doc.dimension, "dimension"
+    else:
+        dim, source = len(first), f"inferred from {dotted(first_loc)}"
+        if dim not in (2, 3):
+            raise chk.error(
+                first_loc,
+                f"must have 2 or 3 coordinates, got {dim} "
+                "(the dimension is inferred from it; or set dimension: 2 or 3)",
+            )
+    shapes = SHAPES_2D if dim == 2 else SHAPES_3D
+    for i, item in enumerate(doc.obstacles or []):
+        kind, _ = item.choice()
+        if kind not in shapes:
+            raise chk.error(
+                ("obstacles", i, kind),
+                f"{kind} is a {5 - dim}D shape but the scenario is {dim}D ({source}); "
+                f"{dim}D obstacles are: {', '.join(shapes)}",
+            )
+    if doc.workspace is not None:
+        kind, _ = doc.workspace.choice()
+        ok = ("box", "polygon") if dim == 2 else ("box", "sphere")
+        if kind not in ok:
+            raise chk.error(
+                ("workspace", kind),
+                f"a {kind} workspace does not fit a {dim}D scenario ({source}); "
+                f"use one of: {', '.join(ok)}",
+            )
+    for loc, v in _vectors(doc):
+        if len(v) != dim:
+            raise chk.error(
+                loc, f"must have {dim} coordinates (dimension {dim}, {source}), got {len(v)}"
+            )
+    return dim
+
+
+def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
+    """The controller's type-specific keys, checked against its type."""
+    ctype = doc.controller.type
+    if ctype not in CONTROLLER_TYPES:
+        raise chk.error(
+            ("controller", "type"),
+            _unknown_key_rule(ctype, list(CONTROLLER_TYPES), "controller type"),
+        )
+    if ctype not in AVAILABLE_CONTROLLERS:
+        raise chk.error(
+            ("controller", "type"),
+            f"{ctype!r} is not available yet in this version "
+            f"(available: {', '.join(sorted(AVAILABLE_CONTROLLERS))})",
+        )
+    cdim = CONTROLLER_TYPES[ctype]
+    if cdim is not None and cdim != dim:
+        raise chk.error(
+            ("controller", "type"), f"{ctype} is a {cdim}D controller but the scenario is {dim}D"
+        )
+    extra = dict(doc.controller.model_extra or {})
+    keys_model = CONTROLLER_KEY_MODELS[ctype]
+    try:
+        keys = keys_model.model_validate(extra)
+    except ValidationError as e:
+        err = e.errors()[0]
+        loc = tuple(err["loc"])
+        if err["type"] == "extra_forbidden":
+            allowed = ["type", "safety_margin", *keys_model.model_fields]
+            rule = _unknown_key_rule(str(loc[-1]), allowed, "key", f" for {ctype}")
+            raise chk.error(("controller", *loc), rule) from None
+        raise _schema_error(e, keys_model, chk.file, chk.node, ("controller",)) from None
+    params = {k: getattr(keys, k) for k in keys.model_fields_set if getattr(keys, k) is not None}
+    if "s" in params:
+        s = params["s"]
+        if len(s) != dim:
+            raise chk.error(("controller", "s"), f"must have {dim} coordinates, got {len(s)}")
+        if not any(c != 0.0 for c in s):
+            raise chk.error(("controller", "s"), "must not be the zero vector: s ∈ R²∖{0} (3.23)")
+        params["s"] = tuple(float(c) for c in s)
+    return params
+
+
+def _robot(doc: ScenarioFile, chk: _Checker) -> tuple[tuple[float, ...], ...]:
+    """The starts, with the robot's keys checked against its model."""
+    robot = doc.robot
+    if robot.start is not None and robot.starts is not None:
+        raise chk.error(("robot",), "give either start (one start) or starts (a list), not both")
+    if robot.start is None and robot.starts is None:
+        raise chk.error(("robot",), "needs start: [x, y] (one start) or starts: [[x, y], ...]")
+    if robot.starts is not None and not robot.starts:
+        raise chk.error(("robot", "starts"), "must hold at least one start")
+    if robot.model not in AVAILABLE_MODELS:
+        raise chk.error(
+            ("robot", "model"),
+            f"{robot.model!r} is not available yet in this version "
+            f"(available: {', '.join(sorted(AVAILABLE_MODELS))})",
+        )
+    if robot.model != "unicycle":
+        for key in ("heading_deg", "max_turn_rate"):
+            if getattr(robot, key) is not None:
+                raise chk.error(
+                    ("robot", key), f"applies to model: unicycle only (model is {robot.model})"
+                )
+    starts = [robot.start] if robot.start is not None else list(robot.starts or [])
+    return tuple(tuple(float(c) for c in s) for s in starts)
+
+
+def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
+    s = doc.sensing if doc.sensing is not None else SensingModel()
+    if s.type == "lidar":
+        if s.range is None:
+            raise chk.error(
+                ("sensing", "range"), "required when sensing.type is lidar (the sensing radius Rs)"
+            )
+    else:
+        for key in ("range", "resolution_deg", "elevation_resolution_deg"):
+            if getattr(s, key) is not None:
+                raise chk.error(
+                    ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
+                )
+        if s.noise_std != 0.0:
+            raise chk.error(
+                ("sensing", "noise_std"),
+                f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
+            )
+    if s.type not in AVAILABLE_SENSING:
+        raise chk.error(
+            ("sensing", "type"),
+            f"{s.type!r} is not available yet in this version "
+            f"(available: {', '.join(sorted(AVAILABLE_SENSING))})",
+        )
+    return SensingSpec(
+        type=s.type,
+        range=s.range,
+        resolution_deg=s.resolution_deg,
+        noise_std=s.noise_std,
+        seed=s.seed,
+        elevation_resolution_deg=s.elevation_resolution_deg,
+    )
+
+
+def _simulation(doc: ScenarioFile, chk: _Checker) -> SimulationSpec:
+    s = doc.simulation if doc.simulation is not None else SimulationModel()
+    if s.dt >= s.t_max:
+        raise chk.error(
+            ("simulation", "dt"), f"must be smaller than t_max = {s.t_max!r}, got {s.dt!r}"
+        )
+    if s.control_rate is not None and 1.0 / s.control_rate < s.dt:
+        raise chk.error(
+            ("simulation", "control_rate"),
+            f"the control period 1/control_rate = {1.0 / s.control_rate:.6g} s is shorter "
+            f"than the integration step dt = {s.dt!r} s",
+        )
+    if s.control_rate is not None and not SAMPLED_DATA_AVAILABLE:
+        raise chk.error(
+            ("simulation", "control_rate"),
+            "the sampled-data time model is not available yet in this version "
+            "(leave control_rate out, or null, for the continuous model)",
+        )
+    return SimulationSpec(
+        t_max=s.t_max, dt=s.dt, control_rate=s.control_rate, goal_tolerance=s.goal_tolerance
+    )
+
+
+def _build_shape(kind: str, spec: Any, loc: tuple[str | int, ...], chk: _Checker) -> Any:
+    """One 2D geometry object; its constructor's ValueError is reported at ``loc``."""
+    from hybridnav import geometry
+
+    try:
+        if kind == "polygon":
+            return geometry.Polygon(tuple(tuple(p) for p in spec))
+        if kind == "disk":
+            return geometry.Disk(tuple(spec.center), spec.radius)
+        if kind == "ellipse":
+            return geometry.Ellipse(
+                tuple(spec.center), tuple(spec.semi_axes), math.radians(spec.angle_deg)
+            )
+        if kind == "box":
+            for c, (lo, hi) in enumerate(zip(spec.min, spec.max, strict=True)):
+                if not lo < hi:
+                    raise chk.error(
+                        (*loc, "max"),
+                        f"must exceed min in every coordinate: coordinate {c} has "
+                        f"min = {lo!r}, max = {hi!r}",
+                    )
+            return geometry.Box(tuple(spec.min), tuple(spec.max))
+    except ValueError as e:
+        raise chk.error(loc, str(e)) from None
+    raise chk.error(loc, f"{kind} is not available yet in this version")
+
+
+def _world(doc: ScenarioFile, target: tuple[float, ...], chk: _Checker) -> Any:
+    """The World, translated so the target is the origin."""
+    from hybridnav import geometry
+    from hybridnav.world import World
+
+    obstacles = []
+    for i, item in enumerate(doc.obstacles or []):
+        kind, spec = item.choice()
+        obstacles.append(_build_shape(kind, spec, ("obstacles", i, kind), chk))
+    workspace = None
+    if doc.workspace is not None:
+        kind, spec = doc.workspace.choice()
+        shape = _build_shape(kind, spec, ("workspace", kind), chk)
+        try:
+            workspace = geometry.Workspace(shape)
+        except ValueError as e:
+            raise chk.error(("workspace", kind), str(e)) from None
+    try:
+        world = World(tuple(obstacles), workspace)
+    except ValueError as e:
+        raise chk.error(("obstacles",), str(e)) from None
+    return world.translated(tuple(-c for c in target))
+
+
+def _check_points(
+    world: Any,
+    radius: float,
+    target: tuple[float, ...],
+    starts: tuple[tuple[float, ...], ...],
+    start_keys: Sequence[tuple[str | int, ...]],
+    chk: _Checker,
+) -> None:
+    """No start overlaps an obstacle or leaves the workspace; the target is free.
+
+    Controller-independent; the controller adds its own margins (W_ra) afterwards.
+    """
+    points: list[tuple[tuple[str | int, ...], tuple[float, ...], str]] = [
+        (("target",), (0.0,) * len(target), "the target")
+    ]
+    for loc, s in zip(start_keys, starts, strict=True):
+        points.append((loc, tuple(a - b for a, b in zip(s, target, strict=True)), "the start"))
+    for loc, p, what in points:
+        for i, o in enumerate(world.obstacles):
+            if o.contains(p):
+                raise chk.error(loc, f"{what} lies inside obstacles[{i}] (O_{i + 1})")
+            if what == "the start" and o.distance(p) < radius:
+                raise chk.error(
+                    loc,
+                    f"the robot's body overlaps obstacles[{i}] (O_{i + 1}) at the start: "
+                    f"distance {o.distance(p):.6g} < radius {radius:.6g}",
+                )
+        if world.workspace is not None and not world.workspace.contains(p):
+            raise chk.error(loc, f"{what} lies outside the workspace")
+
+
+_OBSTACLE_LABEL = re.compile(r"\bO_([1-9][0-9]*)\b")
+
+
+def parameter_error_to_scenario_error(
+    e: ParameterError, file: str, start_key: str = "robot.starts", line: int | None = None
+) -> ScenarioError:
+    """A controller's ParameterError as a ScenarioError pointing at the file's key.
+
+    Keys of the controller's own parameters get the prefix ``controller.``; ``robot.start``
+    becomes ``start_key`` (the start concerned); keys that already name a top-level
+    section (``target``, ``obstacles``, ``obstacles[2]``, ``workspace``, ``robot.radius``)
+    are kept.  Thesis labels O_i in the rule get the file's index: ``O_3 (obstacles[2])``.
+    """
+    key = e.key
+    head = re.match(r"[A-Za-z_]*", key)
+    if key in ("robot.start", "robot.starts"):
+        key = start_key
+    elif head is None or head.group(0) not in TOP_LEVEL_KEYS:
+        key = f"controller.{key}"
+
+    def label(m: re.Match[str]) -> str:
+        index = f"obstacles[{int(m.group(1)) - 1}]"
+        return m.group(0) if key.startswith(index) else f"{m.group(0)} ({index})"
+
+    return ScenarioError(file, key, _OBSTACLE_LABEL.sub(label, e.rule), line=line)
+
+
+def _controller_check(
+    world: Any,
+    radius: float,
+    safety_margin: float | None,
+    params: Mapping[str, Any],
+    centered: Sequence[tuple[float, ...]],
+    start_keys: Sequence[tuple[str | int, ...]],
+    chk: _Checker,
+) -> float:
+    """Run the controller's parameter rules for every start; returns the rs used."""
+    from hybridnav.control.convex2d import params_for_start
+
+    rs = safety_margin
+    for x0, loc in zip(centered, start_keys, strict=True):
+        try:
+            p = params_for_start(world, radius, safety_margin, params, x0)
+        except ParameterError as e:
+            err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
+            err.line = _line_of(chk.node, _key_loc(err.key))
+            raise err from None
+        rs = p.rs
+    assert rs is not None
+    return float(rs)
+
+
+def _key_loc(key: str) -> tuple[str | int, ...]:
+    """``"obstacles[2].disk"`` -> ``("obstacles", 2, "disk")`` (inverse of :func:`dotted`)."""
+    out: list[str | int] = []
+    for name, index in re.findall(r"([A-Za-z_][A-Za-z_0-9]*)|\[(\d+)\]", key):
+        out.append(name if name else int(index))
+    return tuple(out)
+
+
+def _scenario(
+    doc: ScenarioFile, file: str, stem: str, source: Path | None, chk: _Checker
+) -> Scenario:
+    dim = _dimension(doc, chk)
+    controller_params = _controller(doc, dim, chk)
+    starts = _robot(doc, chk)
+    sensing = _sensing(doc, chk)
+    simulation = _simulation(doc, chk)
+    if dim != 2:  # pragma: no cover - no 3D controller is available yet
+        raise chk.error(("dimension",), "3D scenarios are not available yet in this version")
+    target = tuple(float(c) for c in doc.target) if doc.target is not None else (0.0,) * dim
+    world = _world(doc, target, chk)
+    if doc.robot.start is not None:
+        start_keys: list[tuple[str | int, ...]] = [("robot", "start")]
+    else:
+        start_keys = [("robot", "starts", i) for i in range(len(starts))]
+    radius = float(doc.robot.radius)
+    _check_points(world, radius, target, starts, start_keys, chk)
+    centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
+    rs = _controller_check(
+        world, radius, doc.controller.safety_margin, controller_params, centered, start_keys, chk
+    )
+    return Scenario(
+        name=doc.name if doc.name is not None else stem,
+        dimension=dim,
+        target=target,
+        world=world,
+        radius=radius,
+        starts=starts,
+        model=doc.robot.model,
+        max_speed=doc.robot.max_speed,
+        controller_type=doc.controller.type,
+        safety_margin=rs,
+        controller_params=FrozenMapping(controller_params),
+        sensing=sensing,
+        simulation=simulation,
+        source=source,
+        description=(doc.description or "").strip(),
+    )
+
+
+# --------------------------------------------------------------------------------------
+# Public entry points.
+# --------------------------------------------------------------------------------------
+
+
+def parse_scenario(
+    text: str, file: str = "<scenario>", *, name: str | None = None, source: Path | None = None
+) -> Scenario:
+    """Validate the YAML text of a scenario; ``file`` labels the messages.
+
+    ``name`` is the default of the ``name`` key (load_scenario passes the file's stem).
+    Raises :class:`~hybridnav.errors.ScenarioError` on the first rule broken.
+    """
+    data, node = _read_yaml(text, file)
+    if data is None:
+        raise ScenarioError(
+            file, _TOP_KEY, "the file is empty; a scenario needs robot and controller"
+        )
+    if not isinstance(data, Mapping):
+        raise ScenarioError(
+            file,
+            _TOP_KEY,
+            f"must be a mapping of keys ({', '.join(TOP_LEVEL_KEYS)}), got {_describe(data)}",
+        )
+    try:
+        doc = ScenarioFile.model_validate(data)
+    except ValidationError as e:
+        raise _schema_error(e, ScenarioFile, file, node) from None
+    stem = name if name is not None else (Path(file).stem or "scenario")
+    return _scenario(doc, file, stem, source, _Checker(file, node))
+
+
+def _scenarios_dir() -> Traversable:
+    return resources.files("hybridnav").joinpath("scenarios")
+
+
+def _shipped() -> dict[str, Traversable]:
+    """Shipped scenario files by name (the file stem)."""
+    d = _scenarios_dir()
+    if not d.is_dir():
+        return {}
+    return {
+        f.name.rsplit(".", 1)[0]: f
+        for f in d.iterdir()
+        if f.is_file() and f.name.endswith((".yaml", ".yml"))
+    }
+
+
+def shipped_scenario_path(name: str) -> Traversable | None:
+    """The shipped scenario file of that name, or None."""
+    return _shipped().get(name)
+
+
+def load_scenario(path_or_name: str | Path) -> Scenario:
+    """Load and validate a scenario from a YAML file, or a shipped scenario by name.
+
+    A :class:`~pathlib.Path`, a string ending in ``.yaml``/``.yml``, a string with a path
+    separator or a string naming an existing file is read as a file; any other string is
+    looked up among the shipped scenarios (``hybridnav list``).
+    """
+    label = str(path_or_name)
+    path = Path(path_or_name)
+    as_file = (
+        isinstance(path_or_name, Path)
+        or path.suffix in (".yaml", ".yml")
+        or "/" in label
+        or "\\" in label
+        or path.exists()
+    )
+    if as_file:
+        if not path.is_file():
+            rule = "is a directory, not a scenario file" if path.is_dir() else "no such file"
+            raise ScenarioError(label, _FILE_KEY, rule)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise ScenarioError(label, _FILE_KEY, "is not UTF-8 text") from None
+        except OSError as e:
+            raise ScenarioError(label, _FILE_KEY, f"cannot be read: {e.strerror or e}") from None
+        return parse_scenario(text, label, name=path.stem, source=path)
+    shipped = shipped_scenario_path(label)
+    if shipped is None:
+        names = ", ".join(sorted(_shipped())) or "none"
+        raise ScenarioError(
+            label,
+            _FILE_KEY,
+            f"no such file, and no shipped scenario of that name (shipped: {names})",
+        )
+    source = Path(str(shipped)) if isinstance(shipped, Path) else None
+    return parse_scenario(shipped.read_text(encoding="utf-8"), label, name=label, source=source)
+
+
+def list_scenarios() -> list[tuple[str, str]]:
+    """The shipped scenarios as (name, description), sorted by name."""
+    out = []
+    for name, f in sorted(_shipped().items()):
+        try:
+            data = yaml.safe_load(f.read_text(encoding="utf-8"))
+        except yaml.YAMLError:
+            data = None
+        desc = data.get("description") if isinstance(data, Mapping) else None
+        out.append((name, " ".join(str(desc).split()) if desc else ""))
+    return out

@@ -1,0 +1,10 @@
+# expect: robot.heading_deg
+robot:
+  radius: 0.2
+  start: [-10.0, 0.0]
+  heading_deg: 90.0
+obstacles:
+  - disk: {center: [-5.0, 0.0], radius: 1.5}
+controller:
+  type: hybrid_convex_2d
+  safety_margin: 0.1

@@ -1,0 +1,6 @@
+# expect: controller
+robot:
+  radius: 0.2
+  start: [-10.0, 0.0]
+obstacles:
+  - disk: {center: [-5.0, 0.0], radius: 1.5}

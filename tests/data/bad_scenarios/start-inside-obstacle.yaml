@@ -1,0 +1,9 @@
+# expect: robot.starts[1]
+robot:
+  radius: 0.2
+  starts: [[-10.0, 0.0], [-5.2, 0.3]]
+obstacles:
+  - disk: {center: [-5.0, 0.0], radius: 1.5}
+controller:
+  type: hybrid_convex_2d
+  safety_margin: 0.1
