@@ -517,7 +517,9 @@ def check_report(
             "gamma_s": p.gamma_s,
             "gamma_a": p.gamma_a,
             "kappa": p.kappa,
-            "dwell_time": p.dwell_time,
+            "dwell_time": (
+                p.dwell_time if p.dwell_time is not None else "one step (simulation.dt)"
+            ),
             "max_jumps": p.max_jumps,
         },
         "s": [list(q.s) for q in per_start],
