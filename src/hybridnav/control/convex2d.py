@@ -46,7 +46,8 @@ def default_s(x0: Sequence[float]) -> tuple[float, float]:
     n = math.hypot(x0[0], x0[1])
     if n == 0.0:
         return (0.0, -1.0)
-    return nu(-1, x0[0] / n, x0[1] / n)
+    s1, s2 = nu(-1, x0[0] / n, x0[1] / n)
+    return (s1 + 0.0, s2 + 0.0)  # + 0.0 turns −0.0 into 0.0
 
 
 @dataclass(frozen=True)
