@@ -250,17 +250,15 @@ def _as_scenario_error(e: ParameterError, label: str) -> ScenarioError:
 
 def _check_report(scenario: Scenario) -> dict[str, Any]:
     """What the scenario's controller derives from it (r̄, r̄s, ranges, values)."""
-    if scenario.controller_type == "hybrid_convex_2d":
-        from hybridnav.control.convex2d import check_report
+    from hybridnav.control.registry import family
 
-        return check_report(
-            scenario.world,
-            scenario.radius,
-            scenario.safety_margin,
-            scenario.controller_params,
-            scenario.starts_centered,
-        )
-    return {"controller": scenario.controller_type}  # pragma: no cover - only one type yet
+    return family(scenario.controller_type).check_report(
+        scenario.world,
+        scenario.radius,
+        scenario.safety_margin,
+        scenario.controller_params,
+        scenario.starts_centered,
+    )
 
 
 def _scenario_summary(scenario: Scenario) -> dict[str, Any]:

@@ -7,19 +7,22 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from hybridnav.perception.base import Observation, Perception
+from hybridnav.perception.base import Perception
 from hybridnav.robots import SingleIntegrator
 
 Vec = NDArray[np.float64]
 
 
 class Controller(Protocol):
-    """A thesis controller: flow map u, flow and jump sets, jump map, over observations."""
+    """A thesis controller: flow map u, flow and jump sets, jump map, over observations.
 
-    def flow(self, x: Vec, q: Any, obs: Observation) -> tuple[float, float]: ...
-    def in_flow_set(self, x: Vec, q: Any, obs: Observation) -> bool: ...
-    def in_jump_set(self, x: Vec, q: Any, obs: Observation) -> bool: ...
-    def jump(self, x: Vec, q: Any, obs: Observation) -> Any: ...
+    ``obs`` is whatever the paired perception returns (an :class:`Observation` in 2D).
+    """
+
+    def flow(self, x: Vec, q: Any, obs: Any) -> tuple[float, ...]: ...
+    def in_flow_set(self, x: Vec, q: Any, obs: Any) -> bool: ...
+    def in_jump_set(self, x: Vec, q: Any, obs: Any) -> bool: ...
+    def jump(self, x: Vec, q: Any, obs: Any) -> Any: ...
     def mode(self, q: Any) -> int: ...
 
 
@@ -36,20 +39,19 @@ class ClosedLoop:
         self.controller = controller
         self.perception = perception
         self.plant = plant
-        self._key: tuple[float, float] | None = None
-        self._obs: Observation | None = None
+        self._key: tuple[float, ...] | None = None
+        self._obs: Any = None
 
-    def observe(self, x: Vec) -> Observation:
+    def observe(self, x: Vec) -> Any:
         """The perception's observation at x (cached for the last x)."""
-        key = (float(x[0]), float(x[1]))
+        key = tuple(x.tolist())
         if key != self._key or self._obs is None:
             self._obs = self.perception.observe(x)
             self._key = key
         return self._obs
 
     def flow_map(self, x: Vec, q: Any) -> Vec:
-        u1, u2 = self.controller.flow(x, q, self.observe(x))
-        return self.plant.velocity(u1, u2)
+        return self.plant.velocity(self.controller.flow(x, q, self.observe(x)))
 
     def in_flow_set(self, x: Vec, q: Any) -> bool:
         return self.controller.in_flow_set(x, q, self.observe(x))

@@ -21,11 +21,11 @@ class SingleIntegrator:
         ):
             raise ValueError(f"max_speed must be a finite number > 0, got {self.max_speed!r}")
 
-    def velocity(self, u1: float, u2: float) -> NDArray[np.float64]:
-        """The velocity the robot actually takes for the input u."""
+    def velocity(self, u: tuple[float, ...]) -> NDArray[np.float64]:
+        """The velocity the robot actually takes for the input u (2D or 3D)."""
+        v = np.array(u, dtype=float)
         if self.max_speed is not None:
-            n = math.hypot(u1, u2)
+            n = math.sqrt(float(v @ v))
             if n > self.max_speed:
-                c = self.max_speed / n
-                return np.array((u1 * c, u2 * c))
-        return np.array((u1, u2))
+                v *= self.max_speed / n
+        return v

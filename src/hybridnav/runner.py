@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hybridnav.closed_loop import ClosedLoop
-from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, params_for_start
+from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, solver_config
+from hybridnav.control.registry import ControllerFamily, family
 from hybridnav.hybrid.arc import HybridArc
 from hybridnav.hybrid.solver import SolverConfig, simulate
 from hybridnav.metrics import final_distance, min_clearance
@@ -22,10 +23,6 @@ from hybridnav.world import World
 
 if TYPE_CHECKING:
     from hybridnav.scenario import Scenario
-
-MAX_CONSECUTIVE_JUMPS = 8
-"""Jumps in a row without flowing before a run ends as ``zeno``."""
-
 
 @dataclass(frozen=True)
 class RunResult:
@@ -41,7 +38,8 @@ class RunResult:
     steps: int
     wall_time_s: float
     arc: HybridArc
-    params: Convex2DParams
+    params: Any
+    """The controller's parameters for this start (e.g. :class:`Convex2DParams`)."""
     neither_events: int = 0
 
     @property
@@ -104,24 +102,6 @@ class ScenarioResult:
         }
 
 
-def solver_config(params: Convex2DParams, t_max: float, dt: float) -> SolverConfig:
-    """Solver settings for the chapter-3 controller.
-
-    The displacement per step is capped at γa/4, so an avoidance flow is integrated in
-    steps well inside the innermost layer; the dwell time defaults to one step dt.
-    """
-    dwell = dt if params.dwell_time is None else params.dwell_time
-    return SolverConfig(
-        t_max=t_max,
-        dt=dt,
-        max_displacement=0.25 * params.gamma_a,
-        dwell_time=dwell,
-        max_consecutive_jumps=MAX_CONSECUTIVE_JUMPS,
-        max_jumps=params.max_jumps,
-        event_tolerance=1e-6 * params.gamma_a,
-    )
-
-
 def run_start(
     world: World,
     params: Convex2DParams,
@@ -132,18 +112,23 @@ def run_start(
     goal_tolerance: float = 0.05,
     max_speed: float | None = None,
     perception: Perception | None = None,
-    offset: Sequence[float] = (0.0, 0.0),
+    offset: Sequence[float] | None = None,
     progress: Callable[[float], None] | None = None,
+    controller: Any = None,
+    config: SolverConfig | None = None,
 ) -> RunResult:
-    """Simulate the chapter-3 closed loop from one start (target frame).
+    """Simulate the closed loop from one start (target frame).
 
-    ``offset`` is the user-frame target: it is added back to the reported start.
-    The true geometry of ``world`` decides clearance and collision whatever the perception.
+    By default the controller is the chapter-3 :class:`HybridConvex2D` with ``params``
+    and the perception the exact map; pass ``controller``/``perception``/``config`` for
+    another family.  ``offset`` is the user-frame target: it is added back to the
+    reported start.  The true geometry of ``world`` decides clearance and collision,
+    whatever the perception.
     """
     wall0 = time.perf_counter()
-    controller = HybridConvex2D(params)
+    ctrl = controller if controller is not None else HybridConvex2D(params)
     system = ClosedLoop(
-        controller,
+        ctrl,
         perception if perception is not None else MapPerception(world),
         SingleIntegrator(max_speed),
     )
@@ -151,10 +136,10 @@ def run_start(
     r = params.r
 
     def monitor(x: np.ndarray) -> tuple[float, str | None]:
-        c = clearance_at(float(x[0]), float(x[1])) - r
+        c = clearance_at(*(float(v) for v in x)) - r
         if c < 0.0:
             return c, "collision"
-        if math.hypot(float(x[0]), float(x[1])) <= goal_tolerance:
+        if math.sqrt(float(x @ x)) <= goal_tolerance:
             return c, "reached"
         return c, None
 
@@ -162,14 +147,15 @@ def run_start(
     sol = simulate(
         system,
         x0,
-        controller.initial_state(),
-        solver_config(params, t_max, dt),
+        ctrl.initial_state(),
+        config if config is not None else solver_config(params, t_max, dt),
         monitor,
         progress,
     )
     arc = sol.arc
+    off = np.zeros_like(x0) if offset is None else np.asarray(offset, dtype=float)
     return RunResult(
-        start=tuple(float(a + b) for a, b in zip(x0, offset, strict=True)),
+        start=tuple(float(a + b) for a, b in zip(x0, off, strict=True)),
         status=sol.status,
         final_distance=final_distance(arc),
         min_clearance=min_clearance(arc),
@@ -184,6 +170,37 @@ def run_start(
     )
 
 
+def run_family_start(
+    fam: ControllerFamily,
+    world: World,
+    params: Any,
+    start: Sequence[float],
+    *,
+    t_max: float = 600.0,
+    dt: float = 0.01,
+    goal_tolerance: float = 0.05,
+    max_speed: float | None = None,
+    perception: Perception | None = None,
+    offset: Sequence[float] | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> RunResult:
+    """:func:`run_start` for any controller family of :mod:`hybridnav.control.registry`."""
+    return run_start(
+        world,
+        params,
+        start,
+        t_max=t_max,
+        dt=dt,
+        goal_tolerance=goal_tolerance,
+        max_speed=max_speed,
+        perception=perception,
+        offset=offset,
+        progress=progress,
+        controller=fam.make_controller(params),
+        config=fam.solver_config(params, t_max, dt),
+    )
+
+
 def run_scenario(
     scenario: Scenario, progress: Callable[[float, float], None] | None = None
 ) -> ScenarioResult:
@@ -192,8 +209,9 @@ def run_scenario(
     n = len(starts)
     sim = scenario.simulation
     runs: list[RunResult] = []
+    fam = family(scenario.controller_type)
     for i, x0 in enumerate(starts):
-        params = params_for_start(
+        params = fam.params_for_start(
             scenario.world,
             scenario.radius,
             scenario.safety_margin,
@@ -206,7 +224,8 @@ def run_scenario(
                 progress(i + min(t / sim.t_max, 1.0), float(n))
 
         runs.append(
-            run_start(
+            run_family_start(
+                fam,
                 scenario.world,
                 params,
                 x0,

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args, get_
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from hybridnav.control.registry import FAMILY_NAMES
 from hybridnav.errors import ParameterError, ScenarioError
 
 if TYPE_CHECKING:  # the world (and geometry, numba) is imported only when a file is built
@@ -74,7 +75,7 @@ CONTROLLER_TYPES: Mapping[str, int | None] = types.MappingProxyType(
 )
 """Every controller type INTERFACE.md names, with its dimension (None: 2D and 3D)."""
 
-AVAILABLE_CONTROLLERS = frozenset({"hybrid_convex_2d"})
+AVAILABLE_CONTROLLERS = FAMILY_NAMES
 """The controller types this version can run."""
 
 AVAILABLE_SENSING = frozenset({"map"})
@@ -928,6 +929,7 @@ def parameter_error_to_scenario_error(
 
 
 def _controller_check(
+    ctype: str,
     world: Any,
     radius: float,
     safety_margin: float | None,
@@ -937,8 +939,9 @@ def _controller_check(
     chk: _Checker,
 ) -> float:
     """Run the controller's parameter rules for every start; returns the rs used."""
-    from hybridnav.control.convex2d import params_for_start
+    from hybridnav.control.registry import family
 
+    params_for_start = family(ctype).params_for_start
     rs = safety_margin
     for x0, loc in zip(centered, start_keys, strict=True):
         try:
@@ -980,7 +983,14 @@ def _scenario(
     _check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
     rs = _controller_check(
-        world, radius, doc.controller.safety_margin, controller_params, centered, start_keys, chk
+        doc.controller.type,
+        world,
+        radius,
+        doc.controller.safety_margin,
+        controller_params,
+        centered,
+        start_keys,
+        chk,
     )
     return Scenario(
         name=doc.name if doc.name is not None else stem,

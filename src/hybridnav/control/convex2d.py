@@ -26,11 +26,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.errors import ParameterError
+from hybridnav.hybrid.solver import SolverConfig
 from hybridnav.perception.base import Observation, Perception
 from hybridnav.world import World, obstacle_label
 
 TIE_TOLERANCE = 1e-9
 """|xᵀs| ≤ TIE_TOLERANCE·‖x‖‖s‖ counts as xᵀs = 0 in M(x) (3.23) (SPEC §1)."""
+
+MAX_CONSECUTIVE_JUMPS = 8
+"""Jumps in a row without flowing before a run ends as ``zeno``."""
 
 REGIONS = ("outside", "back", "front", "side_1", "side_-1")
 """Names returned by :meth:`HybridConvex2D.region`: outside the γ-band, R_b, R_f, R_1, R_−1."""
@@ -275,6 +279,24 @@ class HybridConvex2D:
         if not self.in_band(obs) or self.back_region(x, obs):
             return False
         return self.side_region(x, m, obs) or self.extended_front(x, obs)
+
+
+def solver_config(params: Convex2DParams, t_max: float, dt: float) -> SolverConfig:
+    """Solver settings for the chapter-3 controller.
+
+    The displacement per step is capped at γa/4, so an avoidance flow is integrated in
+    steps well inside the innermost layer; the dwell time defaults to one step dt.
+    """
+    dwell = dt if params.dwell_time is None else params.dwell_time
+    return SolverConfig(
+        t_max=t_max,
+        dt=dt,
+        max_displacement=0.25 * params.gamma_a,
+        dwell_time=dwell,
+        max_consecutive_jumps=MAX_CONSECUTIVE_JUMPS,
+        max_jumps=params.max_jumps,
+        event_tolerance=1e-6 * params.gamma_a,
+    )
 
 
 # -- parameters from the world: the thesis's rules ----------------------------------------

@@ -1,0 +1,59 @@
+"""The controller families a scenario's ``controller.type`` names.
+
+A family bundles what the runner, the scenario loader and ``hybridnav check`` need of one
+thesis controller: how to derive and check its parameters from the world for a start,
+what ``check`` reports, how to build the controller, and the solver settings that suit
+it.  Later chapters add their families here; nothing else dispatches on the type name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from hybridnav.hybrid.solver import SolverConfig
+
+
+@dataclass(frozen=True)
+class ControllerFamily:
+    """One ``controller.type``: its parameter rules, its controller, its solver settings."""
+
+    name: str
+    dimension: int
+    params_for_start: Callable[[Any, float, float | None, Mapping[str, Any], Sequence[float]], Any]
+    """(world, radius, safety_margin, overrides, start) -> params; raises ParameterError."""
+    check_report: Callable[
+        [Any, float, float | None, Mapping[str, Any], Sequence[Sequence[float]]], dict[str, Any]
+    ]
+    """(world, radius, safety_margin, overrides, starts) -> what `hybridnav check` prints."""
+    make_controller: Callable[[Any], Any]
+    """params -> a controller (flow, in_flow_set, in_jump_set, jump, mode, initial_state)."""
+    solver_config: Callable[[Any, float, float], SolverConfig]
+    """(params, t_max, dt) -> solver settings."""
+
+
+def _convex2d() -> ControllerFamily:
+    from hybridnav.control import convex2d
+
+    return ControllerFamily(
+        name="hybrid_convex_2d",
+        dimension=2,
+        params_for_start=convex2d.params_for_start,
+        check_report=convex2d.check_report,
+        make_controller=convex2d.HybridConvex2D,
+        solver_config=convex2d.solver_config,
+    )
+
+
+_FACTORIES: dict[str, Callable[[], ControllerFamily]] = {
+    "hybrid_convex_2d": _convex2d,
+}
+
+FAMILY_NAMES = frozenset(_FACTORIES)
+"""The controller types this version can run."""
+
+
+def family(name: str) -> ControllerFamily:
+    """The family of a controller type; KeyError for a type this version cannot run."""
+    return _FACTORIES[name]()
