@@ -42,3 +42,22 @@ class Perception(Protocol):
     def observe(self, x: NDArray[np.float64]) -> Observation:
         """The observation at robot position x (target frame)."""
         ...
+
+
+class Observation3D(NamedTuple):
+    """What the chapter-5 controller asks at x ∈ R³ (Algorithm 5), in one query."""
+
+    d: float
+    """d(x, O_W) over the obstacles O_1..O_b (not O_0); inf if none."""
+    k: int
+    """Index of the nearest obstacle; -1 if none."""
+    px: float
+    """Π(x, O_k), first coordinate."""
+    py: float
+    pz: float
+    n_closest: int
+    """Number of distinct closest points on O_k."""
+    seg_d: float
+    """d(Ls(x, 0), O_k)."""
+    d0: float
+    """d(x, O_0): distance to the complement of a bounded workspace; inf if unbounded."""
