@@ -60,7 +60,7 @@ class LaserScan:
     @property
     def angles(self) -> NDArray[np.float64]:
         """Bearing of every beam (robot frame)."""
-        return self.angle_min + self.angle_increment * np.arange(len(self))
+        return np.asarray(self.angle_min + self.angle_increment * np.arange(len(self)), dtype=np.float64)
 
     @property
     def valid(self) -> NDArray[np.bool_]:
