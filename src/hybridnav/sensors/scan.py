@@ -60,7 +60,8 @@ class LaserScan:
     @property
     def angles(self) -> NDArray[np.float64]:
         """Bearing of every beam (robot frame)."""
-        return np.asarray(self.angle_min + self.angle_increment * np.arange(len(self)), dtype=np.float64)
+        steps = np.arange(len(self), dtype=np.float64)
+        return np.asarray(self.angle_min + self.angle_increment * steps, dtype=np.float64)
 
     @property
     def valid(self) -> NDArray[np.bool_]:
