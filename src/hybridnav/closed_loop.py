@@ -53,6 +53,14 @@ class ClosedLoop:
     def flow_map(self, x: Vec, q: Any) -> Vec:
         return self.plant.velocity(self.controller.flow(x, q, self.observe(x)))
 
+    def control(self, x: Vec, q: Any) -> Vec:
+        """u at a tick of the sampled-data model (saturated by the plant's speed bound)."""
+        return self.plant.velocity(self.controller.flow(x, q, self.observe(x)))
+
+    def plant_rhs(self, x: Vec, u: Vec) -> Vec:
+        """ẋ = u for the single integrator (3.3)."""
+        return u
+
     def in_flow_set(self, x: Vec, q: Any) -> bool:
         return self.controller.in_flow_set(x, q, self.observe(x))
 

@@ -155,3 +155,55 @@ def test_rk4_is_fourth_order_on_a_rotation() -> None:
 def test_bad_config_is_refused(kwargs: dict[str, object]) -> None:
     with pytest.raises(ValueError):
         SolverConfig(**kwargs)  # type: ignore[arg-type]
+
+
+class SampledLine(Line):
+    """Line with the split the sampled-data model needs: u from the controller, ẋ = u."""
+
+    def control(self, x: np.ndarray, q: int) -> np.ndarray:
+        return self.flow_map(x, q)
+
+    def plant_rhs(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        return u
+
+
+class SampledDecay(SampledLine):
+    """u = −x held for a period: x_{k+1} = (1 − T) x_k exactly (zero-order hold)."""
+
+    def control(self, x: np.ndarray, q: int) -> np.ndarray:
+        return -x
+
+
+def test_sampled_data_jumps_only_at_ticks() -> None:
+    cfg = SolverConfig(t_max=2.0, dt=0.05, control_period=0.3)
+    sol = simulate(SampledLine(0.5), np.zeros(2), 0, cfg, no_stop)
+    (jump,) = sol.arc.jumps
+    assert jump.t == pytest.approx(0.6)  # the first tick after x1 = 0.5 is crossed
+    assert jump.x[0] == pytest.approx(0.6)
+    assert sol.arc.t[-1] == pytest.approx(2.0)
+    # integration steps never exceed dt and land on every tick
+    assert np.diff(sol.arc.t).max() <= 0.05 + 1e-12
+    assert np.any(np.isclose(sol.arc.t, 0.9))
+
+
+def test_zero_order_hold_between_ticks() -> None:
+    cfg = SolverConfig(t_max=1.0, dt=0.01, control_period=0.25)
+    sol = simulate(SampledDecay(1e9), np.array((1.0, 0.0)), 0, cfg, no_stop)
+    ticks = [np.argmin(abs(sol.arc.t - k * 0.25)) for k in range(5)]
+    assert sol.arc.x[ticks, 0] == pytest.approx(0.75 ** np.arange(5))
+    # the input is constant between ticks
+    u = sol.arc.u[(sol.arc.t > 0.26) & (sol.arc.t < 0.49), 0]
+    assert np.all(u == u[0])
+
+
+def test_sampled_data_zeno_guard() -> None:
+    class SampledChatter(AlwaysJump):
+        def control(self, x: np.ndarray, q: int) -> np.ndarray:
+            return np.zeros(2)
+
+        def plant_rhs(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+            return u
+
+    cfg = SolverConfig(t_max=1.0, dt=0.01, control_period=0.1, max_consecutive_jumps=3)
+    sol = simulate(SampledChatter(), np.zeros(2), 0, cfg, no_stop)
+    assert sol.status == "zeno"

@@ -73,6 +73,11 @@ class Convex2DParams:
     """τ between consecutive jumps (Remark 3.2); None: one integration step."""
     max_jumps: int = 10_000
     """A run with more jumps than this ends with status ``zeno``."""
+    online_gammas: bool = False
+    """Algorithm 1's sensor-based steps: land anywhere in the γ-band (Algorithm 2) and set
+    γs = d(x, O_W) − ra, γa = p·γs at the switch, instead of fixed γs, γa."""
+    p: float = 0.5
+    """γa = p·γs when ``online_gammas`` (Algorithm 1, p ∈ (0, 1))."""
 
     @property
     def ra(self) -> float:
@@ -82,10 +87,16 @@ class Convex2DParams:
 
 @dataclass(frozen=True)
 class ConvexState:
-    """Discrete state (m, k) of (3.28): mode indicator and index of the avoided obstacle."""
+    """Discrete state (m, k) of (3.28): mode indicator and index of the avoided obstacle.
+
+    With on-line layers (Algorithm 1) the state also carries the γs and γa chosen at the
+    last switch into avoidance; None means the parameters' values.
+    """
 
     m: int = 0
     k: int = -1
+    gamma_s: float | None = None
+    gamma_a: float | None = None
 
 
 def eta(rho: float, gamma_a: float, gamma_s: float) -> float:
@@ -105,8 +116,8 @@ class HybridConvex2D:
         p = params
         self._ra = p.ra
         self._band = p.ra + p.gamma
-        self._land = p.ra + p.gamma_s
-        self._ext_front = p.ra + p.gamma_a
+        # Algorithm 2 lands anywhere in the γ-band; the map-based J_0 (3.14) in D_{ra+γs}
+        self._land = p.ra + (p.gamma if p.online_gammas else p.gamma_s)
         s1, s2 = p.s
         self._s = (float(s1), float(s2))
         self._s_norm = math.hypot(s1, s2)
@@ -129,7 +140,9 @@ class HybridConvex2D:
         m = q.m
         if m == 0:
             return (-kappa * x1, -kappa * x2)
-        sigma = eta(obs.d - self._ra, self.params.gamma_a, self.params.gamma_s)
+        gamma_s = self.params.gamma_s if q.gamma_s is None else q.gamma_s
+        gamma_a = self.params.gamma_a if q.gamma_a is None else q.gamma_a
+        sigma = eta(obs.d - self._ra, gamma_a, gamma_s)
         v1, v2 = self.rotational_vector(x1, x2, m, obs)
         a = -kappa * sigma
         b = kappa * (1.0 - sigma)
@@ -139,19 +152,31 @@ class HybridConvex2D:
         """ξ ∈ F: F_0 (3.15)–(3.16) for m = 0, F_m (3.17), (3.20) for m = ±1."""
         if q.m == 0:
             return self.flow_set_0(x, obs)
-        return self.flow_set_m(x, q.m, obs)
+        return self.flow_set_m(x, q.m, obs, q.gamma_a)
 
     def in_jump_set(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> bool:
         """ξ ∈ J: J_0 (3.14), (3.16) for m = 0, J_m (3.19)–(3.20) for m = ±1."""
         if q.m == 0:
             return self.jump_set_0(x, obs)
-        return self.jump_set_m(x, q.m, obs)
+        return self.jump_set_m(x, q.m, obs, q.gamma_a)
 
     def jump(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> ConvexState:
-        """(m, k)⁺ = (L(x, m), K(ξ)), (3.22), (3.27)."""
+        """(m, k)⁺ = (L(x, m), K(ξ)), (3.22), (3.27); with on-line layers also γs, γa."""
         if q.m == 0:
-            return ConvexState(self.mode_selection(float(x[0]), float(x[1])), obs.k)
+            m = self.mode_selection(float(x[0]), float(x[1]))
+            if not self.params.online_gammas:
+                return ConvexState(m, obs.k)
+            gamma_s = self.online_gamma_s(obs)
+            return ConvexState(m, obs.k, gamma_s, self.params.p * gamma_s)
         return ConvexState(0, q.k)
+
+    def online_gamma_s(self, obs: Observation) -> float:
+        """γs = d(x, O_W) − ra at the switch (Algorithm 1, step 7).
+
+        Kept at least γ/10: a switch detected at ϱ ≤ 0 (a late tick) would otherwise give
+        γs ≤ 0, where η ≡ 1 and the robot would never turn.
+        """
+        return min(max(obs.d - self._ra, 0.1 * self.params.gamma), self.params.gamma)
 
     def step(
         self, x: NDArray[np.float64], q: ConvexState, perception: Perception
@@ -213,9 +238,12 @@ class HybridConvex2D:
         dot, _ = self._normal_terms(float(x[0]), float(x[1]), obs)
         return dot >= 0.0
 
-    def extended_front(self, x: NDArray[np.float64], obs: Observation) -> bool:
+    def extended_front(
+        self, x: NDArray[np.float64], obs: Observation, gamma_a: float | None = None
+    ) -> bool:
         """ER_f (3.18): in the band and Ls(x, 0) meets int D_{ra+γa}(O_k)."""
-        return self.in_band(obs) and obs.seg_d < self._ext_front
+        ga = self.params.gamma_a if gamma_a is None else gamma_a
+        return self.in_band(obs) and obs.seg_d < self._ra + ga
 
     def side_region(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
         """R_m (3.12): neither back nor front, ψ(x, x − Π) ∈ [−π/2, 0] (m = 1) or [0, π/2].
@@ -266,19 +294,23 @@ class HybridConvex2D:
             or self.side_region(x, -1, obs)
         )
 
-    def jump_set_m(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+    def jump_set_m(
+        self, x: NDArray[np.float64], m: int, obs: Observation, gamma_a: float | None = None
+    ) -> bool:
         """J_m = ∩_i (W_ra ∖ int D_{ra+γ}(O_i)) ∪ R_b^i ∪ (R_{−m}^i ∖ ER_f^i), (3.19)–(3.20)."""
         if obs.k < 0 or obs.d >= self._band:
             return True
         if self.back_region(x, obs):
             return True
-        return self.side_region(x, -m, obs) and not self.extended_front(x, obs)
+        return self.side_region(x, -m, obs) and not self.extended_front(x, obs, gamma_a)
 
-    def flow_set_m(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+    def flow_set_m(
+        self, x: NDArray[np.float64], m: int, obs: Observation, gamma_a: float | None = None
+    ) -> bool:
         """F_m = ∪_i (R_m^i ∪ ER_f^i) ∖ R_b^i, (3.17), (3.20)."""
         if not self.in_band(obs) or self.back_region(x, obs):
             return False
-        return self.side_region(x, m, obs) or self.extended_front(x, obs)
+        return self.side_region(x, m, obs) or self.extended_front(x, obs, gamma_a)
 
 
 def solver_config(params: Convex2DParams, t_max: float, dt: float) -> SolverConfig:
@@ -313,7 +345,18 @@ def _finite_positive(key: str, value: Any) -> float:
 
 
 CONTROLLER_KEYS = frozenset(
-    {"safety_margin", "gamma", "gamma_s", "gamma_a", "kappa", "s", "dwell_time", "max_jumps"}
+    {
+        "safety_margin",
+        "gamma",
+        "gamma_s",
+        "gamma_a",
+        "kappa",
+        "s",
+        "dwell_time",
+        "max_jumps",
+        "online_gammas",
+        "p",
+    }
 )
 """The scenario keys of ``type: hybrid_convex_2d`` (besides ``type``)."""
 
@@ -474,6 +517,15 @@ def params_for_start(
             raise ParameterError("max_jumps", f"must be an integer ≥ 1, got {mj!r}")
         max_jumps = mj
 
+    online = overrides.get("online_gammas", False)
+    if not isinstance(online, bool):
+        raise ParameterError("online_gammas", f"must be true or false, got {online!r}")
+    p_frac = 0.5
+    if "p" in overrides:
+        p_frac = _finite_positive("p", overrides["p"])
+        if not p_frac < 1.0:
+            raise ParameterError("p", f"γa = p·γs needs p ∈ (0, 1), got {p_frac!r}")
+
     check_start(world, ra, x0)
     return Convex2DParams(
         r=radius,
@@ -485,6 +537,8 @@ def params_for_start(
         s=s,
         dwell_time=dwell,
         max_jumps=max_jumps,
+        online_gammas=online,
+        p=p_frac,
     )
 
 

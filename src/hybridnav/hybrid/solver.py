@@ -10,6 +10,12 @@ Continuous time model: fixed-step RK4 with the displacement per step capped, the
 held during a step, and the entry into the jump set located by bisection on the set
 predicate to within ``event_tolerance`` (in displacement), as event location does.
 
+Sampled-data time model (``control_period`` set): what a robot does.  At every tick
+t_k = kT the controller observes once (a scan per tick), jumps while the state is in the
+jump set (Algorithm 1 checks J_0 and then J_m in one tick), computes u and holds it for
+T (zero-order hold); the plant integrates in between in steps of at most dt, and the
+monitor watches every step.  Jumps happen only at ticks.
+
 Termination, like HyEQ's: ``reached``/``collision`` from the monitor, ``timeout`` at
 ``t_max``, ``zeno`` when more than ``max_consecutive_jumps`` jumps happen without flowing
 in between or more than ``max_jumps`` in all.
@@ -56,6 +62,18 @@ class HybridSystem(Protocol[Q]):
         ...
 
 
+class SampledSystem(HybridSystem[Q], Protocol[Q]):
+    """A hybrid system split into a controller output u and a plant ẋ = f(x, u)."""
+
+    def control(self, x: Vec, q: Q) -> Vec:
+        """The input u the controller computes at a tick (held until the next)."""
+        ...
+
+    def plant_rhs(self, x: Vec, u: Vec) -> Vec:
+        """ẋ = f(x, u)."""
+        ...
+
+
 @dataclass(frozen=True)
 class SolverConfig:
     """Settings of the simulation (SPEC §5)."""
@@ -70,6 +88,8 @@ class SolverConfig:
     max_jumps: int = 10_000
     event_tolerance: float = 1e-7
     """Displacement within which the entry into the jump set is located."""
+    control_period: float | None = None
+    """T of the sampled-data model (1/control_rate); None: the continuous model."""
 
     def __post_init__(self) -> None:
         if not (self.t_max > 0.0 and math.isfinite(self.t_max)):
@@ -86,6 +106,10 @@ class SolverConfig:
             raise ValueError("max_consecutive_jumps and max_jumps must be ≥ 1")
         if not self.event_tolerance > 0.0:
             raise ValueError("event_tolerance must be > 0")
+        if self.control_period is not None and not (
+            self.control_period > 0.0 and math.isfinite(self.control_period)
+        ):
+            raise ValueError(f"control_period must be > 0, got {self.control_period!r}")
 
 
 Monitor = Callable[[Vec], tuple[float, str | None]]
@@ -119,7 +143,13 @@ def simulate(
     monitor: Monitor,
     progress: Callable[[float], None] | None = None,
 ) -> Solution[Q]:
-    """Solve the hybrid system from (x0, q0); the arc is recorded at every step and jump."""
+    """Solve the hybrid system from (x0, q0); the arc is recorded at every step and jump.
+
+    With ``config.control_period`` set, ``system`` must also be a :class:`SampledSystem`
+    and the sampled-data model runs (:func:`simulate_sampled`).
+    """
+    if config.control_period is not None:
+        return simulate_sampled(system, x0, q0, config, monitor, progress)  # type: ignore[arg-type]
     wall0 = time.perf_counter()
     cfg = config
     x = np.array(x0, dtype=float)
@@ -226,6 +256,115 @@ def simulate(
         m=np.asarray(ms, dtype=np.int64),
         q=tuple(qs),
         clearance=np.asarray(cs, dtype=float),
+        jumps=tuple(jumps),
+    )
+    return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
+
+
+def simulate_sampled(
+    system: SampledSystem[Q],
+    x0: Vec,
+    q0: Q,
+    config: SolverConfig,
+    monitor: Monitor,
+    progress: Callable[[float], None] | None = None,
+) -> Solution[Q]:
+    """The sampled-data model: observe, jump and compute u at each tick, hold u for T."""
+    if config.control_period is None:
+        raise ValueError("simulate_sampled needs config.control_period")
+    wall0 = time.perf_counter()
+    cfg = config
+    period = cfg.control_period
+    assert period is not None
+    x = np.array(x0, dtype=float)
+    q = q0
+    t = 0.0
+    j = 0
+    rows_t: list[float] = []
+    rows_j: list[int] = []
+    rows_x: list[Vec] = []
+    rows_u: list[Vec] = []
+    rows_m: list[int] = []
+    rows_q: list[Q] = []
+    rows_c: list[float] = []
+    jumps: list[JumpEvent] = []
+    last_jump_t = -math.inf
+    neither = 0
+    steps = 0
+    status = "timeout"
+    next_report = 0.0
+    tick = 0
+    u = system.control(x, q)
+    clearance, stop = monitor(x)
+
+    def record() -> None:
+        rows_t.append(t)
+        rows_j.append(j)
+        rows_x.append(x.copy())
+        rows_u.append(u.copy())
+        rows_m.append(system.mode(q))
+        rows_q.append(q)
+        rows_c.append(clearance)
+
+    record()
+    while stop is None and t < cfg.t_max:
+        # -- the tick: jump while in the jump set, then compute and hold u -------------
+        consecutive = 0
+        zeno = False
+        while system.in_jump_set(x, q):
+            in_flow = system.in_flow_set(x, q)
+            if cfg.priority == "jump":
+                allowed = (t - last_jump_t >= cfg.dwell_time) or not in_flow
+            else:
+                allowed = not in_flow
+            if not allowed:
+                break
+            q_after = system.jump_map(x, q)
+            jumps.append(JumpEvent(len(rows_t) - 1, t, j, x.copy(), q, q_after))
+            q = q_after
+            j += 1
+            consecutive += 1
+            last_jump_t = t
+            u = system.control(x, q)
+            record()
+            if consecutive > cfg.max_consecutive_jumps or len(jumps) > cfg.max_jumps:
+                zeno = True
+                break
+        if zeno:
+            status = "zeno"
+            break
+        if not system.in_flow_set(x, q) and not system.in_jump_set(x, q):
+            neither += 1
+        u = system.control(x, q)
+        # -- hold u until the next tick, integrating the plant -------------------------
+        tick += 1
+        t_next = min(tick * period, cfg.t_max)
+        while t < t_next - 1e-12 and stop is None:
+            h = min(cfg.dt, t_next - t)
+            k1 = system.plant_rhs(x, u)
+            k2 = system.plant_rhs(x + (0.5 * h) * k1, u)
+            k3 = system.plant_rhs(x + (0.5 * h) * k2, u)
+            k4 = system.plant_rhs(x + h * k3, u)
+            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            t += h
+            steps += 1
+            clearance, stop = monitor(x)
+            record()
+        if progress is not None and t >= next_report:
+            progress(t)
+            next_report = t + 0.01 * cfg.t_max
+    if stop is not None:
+        status = stop
+    elif status != "zeno":
+        status = "timeout"
+    arc = HybridArc(
+        t=np.asarray(rows_t, dtype=float),
+        j=np.asarray(rows_j, dtype=np.int64),
+        x=np.asarray(rows_x, dtype=float),
+        u=np.asarray(rows_u, dtype=float),
+        m=np.asarray(rows_m, dtype=np.int64),
+        q=tuple(rows_q),
+        clearance=np.asarray(rows_c, dtype=float),
         jumps=tuple(jumps),
     )
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
