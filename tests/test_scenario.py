@@ -397,7 +397,7 @@ RULES: list[tuple[str, Any, str, str]] = [
     ("simulation.dt", 1000.0, "simulation.dt", "smaller than t_max"),
     ("simulation.goal_tolerance", -1, "simulation.goal_tolerance", "greater than 0"),
     ("simulation.control_rate", 1000, "simulation.control_rate", "control period"),
-    ("simulation.control_rate", 10, "simulation.control_rate", "not available yet"),
+    ("simulation.control_rate", 10, "simulation.control_rate", "per control period"),
     ("simulation.horizon", 5, "simulation.horizon", "unknown key"),
     ("sensing.type", "lidar", "sensing.range", "required"),
     ("sensing.type", "sonar", "sensing.type", "'map' or 'lidar'"),

@@ -84,7 +84,7 @@ AVAILABLE_SENSING = frozenset({"map"})
 AVAILABLE_MODELS = frozenset({"single_integrator"})
 """The robot models this version can run."""
 
-SAMPLED_DATA_AVAILABLE = False
+SAMPLED_DATA_AVAILABLE = True
 """Whether this version runs the sampled-data time model (``simulation.control_rate``)."""
 
 SHAPES_2D = ("polygon", "disk", "ellipse", "box")
@@ -937,15 +937,22 @@ def _controller_check(
     centered: Sequence[tuple[float, ...]],
     start_keys: Sequence[tuple[str | int, ...]],
     chk: _Checker,
+    sensing: SensingSpec,
+    simulation: SimulationSpec,
+    max_speed: float | None,
 ) -> float:
-    """Run the controller's parameter rules for every start; returns the rs used."""
+    """Run the controller's parameter rules for every start (and, for the sampled-data
+    model, the control-period rule of SPEC §5); returns the rs used."""
     from hybridnav.control.registry import family
 
-    params_for_start = family(ctype).params_for_start
+    fam = family(ctype)
+    overrides = fam.overrides_for(params, sensing.type)
     rs = safety_margin
     for x0, loc in zip(centered, start_keys, strict=True):
         try:
-            p = params_for_start(world, radius, safety_margin, params, x0)
+            p = fam.params_for_start(world, radius, safety_margin, overrides, x0)
+            if simulation.control_rate is not None:
+                fam.sampled_data_check(p, world, centered, simulation.control_rate, max_speed)
         except ParameterError as e:
             err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
             err.line = _line_of(chk.node, _key_loc(err.key))
@@ -991,6 +998,9 @@ def _scenario(
         centered,
         start_keys,
         chk,
+        sensing,
+        simulation,
+        doc.robot.max_speed,
     )
     return Scenario(
         name=doc.name if doc.name is not None else stem,

@@ -542,6 +542,61 @@ def params_for_start(
     )
 
 
+def worst_case_speed(
+    params: Convex2DParams,
+    world: World,
+    starts: Sequence[Sequence[float]],
+    max_speed: float | None,
+) -> float:
+    """An upper bound on ‖u‖ over any run from these starts.
+
+    ‖u‖ ≤ κ‖x‖ in every mode (v has norm ‖x‖ and u blends −κx and κv), and ‖x‖ stays
+    below R = max‖x(0)‖ + the largest obstacle diameter + 2(ra + γ): move-to-target
+    decreases ‖x‖ and one avoidance phase can add at most a trip round one obstacle's
+    band.  ``max_speed`` bounds it further.
+    """
+    diam = 0.0
+    for o in world.obstacles:
+        b = o.bounds
+        diam = max(diam, math.hypot(b[2] - b[0], b[3] - b[1]))
+    radius = max((math.hypot(s[0], s[1]) for s in starts), default=0.0)
+    v = params.kappa * (radius + diam + 2.0 * (params.ra + params.gamma))
+    return v if max_speed is None else min(v, max_speed)
+
+
+def sampled_data_check(
+    params: Convex2DParams,
+    world: World,
+    starts: Sequence[Sequence[float]],
+    control_rate: float,
+    max_speed: float | None,
+) -> None:
+    """Refuse a control period in which the robot could cross a layer (SPEC §5).
+
+    With u held for T = 1/control_rate the robot moves up to v·T per tick; the sets are
+    only meaningful when that is below γa (safety in avoidance) and below γs − γa (the
+    landing layer is not jumped over).  With on-line layers the nominal γs is γ − v·T
+    (the switch happens within one tick of entering the band) and γa = p·γs.
+    """
+    v = worst_case_speed(params, world, starts, max_speed)
+    step = v / control_rate
+    if params.online_gammas:
+        gamma_s = params.gamma - step
+        gamma_a = params.p * gamma_s
+    else:
+        gamma_s, gamma_a = params.gamma_s, params.gamma_a
+    limit = min(gamma_a, gamma_s - gamma_a)
+    if not step < limit:
+        need_rate = v / limit if limit > 0 else math.inf
+        raise ParameterError(
+            "simulation.control_rate",
+            f"the robot can move up to {step:.3g} m per control period (speed bound "
+            f"{v:.3g} m/s at {control_rate:g} Hz), not below min(γa, γs − γa) = "
+            f"{limit:.3g} m: raise control_rate above {need_rate:.3g} Hz or set "
+            f"robot.max_speed below {limit * control_rate:.3g} m/s",
+        )
+
+
 def check_start(world: World, ra: float, x0: Sequence[float]) -> None:
     """x(0, 0) ∈ W_ra: at least ra from every obstacle and from O_0 (Algorithm 1)."""
     k, d, *_ = world.scene.observe(float(x0[0]), float(x0[1]))

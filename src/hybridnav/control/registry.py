@@ -9,7 +9,7 @@ it.  Later chapters add their families here; nothing else dispatches on the type
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from hybridnav.hybrid.solver import SolverConfig
@@ -31,6 +31,15 @@ class ControllerFamily:
     """params -> a controller (flow, in_flow_set, in_jump_set, jump, mode, initial_state)."""
     solver_config: Callable[[Any, float, float], SolverConfig]
     """(params, t_max, dt) -> solver settings."""
+    sampled_data_check: Callable[[Any, Any, Sequence[Sequence[float]], float, float | None], None]
+    """(params, world, starts, control_rate, max_speed) -> None; raises ParameterError
+    when the control period is too long for the layers (SPEC §5)."""
+    sensing_defaults: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    """Controller keys implied by a sensing type unless the file sets them."""
+
+    def overrides_for(self, given: Mapping[str, Any], sensing_type: str) -> dict[str, Any]:
+        """The controller keys of a scenario with the sensing type's defaults added."""
+        return {**self.sensing_defaults.get(sensing_type, {}), **given}
 
 
 def _convex2d() -> ControllerFamily:
@@ -43,6 +52,9 @@ def _convex2d() -> ControllerFamily:
         check_report=convex2d.check_report,
         make_controller=convex2d.HybridConvex2D,
         solver_config=convex2d.solver_config,
+        sampled_data_check=convex2d.sampled_data_check,
+        # Algorithm 1 chooses γs and γa on line when the world is only seen by a scan
+        sensing_defaults={"lidar": {"online_gammas": True}},
     )
 
 

@@ -1,4 +1,5 @@
 # expect: simulation.control_rate
+# (10 Hz lets the robot cross the γa layer within one control period)
 robot:
   radius: 0.2
   start: [-10.0, 0.0]
