@@ -252,11 +252,12 @@ def _check_report(scenario: Scenario) -> dict[str, Any]:
     """What the scenario's controller derives from it (r̄, r̄s, ranges, values)."""
     from hybridnav.control.registry import family
 
-    return family(scenario.controller_type).check_report(
+    fam = family(scenario.controller_type)
+    return fam.check_report(
         scenario.world,
         scenario.radius,
         scenario.safety_margin,
-        scenario.controller_params,
+        fam.overrides_for(scenario.controller_params, scenario.sensing.type),
         scenario.starts_centered,
     )
 

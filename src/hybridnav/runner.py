@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -183,8 +183,15 @@ def run_family_start(
     perception: Perception | None = None,
     offset: Sequence[float] | None = None,
     progress: Callable[[float], None] | None = None,
+    control_rate: float | None = None,
 ) -> RunResult:
-    """:func:`run_start` for any controller family of :mod:`hybridnav.control.registry`."""
+    """:func:`run_start` for any controller family of :mod:`hybridnav.control.registry`.
+
+    ``control_rate`` (Hz) selects the sampled-data time model.
+    """
+    config = fam.solver_config(params, t_max, dt)
+    if control_rate is not None:
+        config = replace(config, control_period=1.0 / control_rate)
     return run_start(
         world,
         params,
@@ -197,8 +204,34 @@ def run_family_start(
         offset=offset,
         progress=progress,
         controller=fam.make_controller(params),
-        config=fam.solver_config(params, t_max, dt),
+        config=config,
     )
+
+
+def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | None:
+    """The perception a scenario's ``sensing`` asks for, for the run of start ``index``.
+
+    ``map``: None (the runner uses the exact map).  ``lidar``: a simulated 2D LiDAR on the
+    true world, scan by scan, with its own random stream seeded by (seed, index), so
+    every start is reproducible on its own and runs do not share noise.
+    """
+    sens = scenario.sensing
+    if sens.type == "map":
+        return None
+    if sens.type == "lidar" and scenario.dimension == 2:
+        from hybridnav.perception.scan2d import ScanPerception, SimulatedScanPerception
+        from hybridnav.sensors.lidar2d import Lidar2D
+
+        assert sens.range is not None
+        lidar = Lidar2D(
+            range=sens.range,
+            resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
+            noise_std=sens.noise_std,
+        )
+        rng = np.random.default_rng([sens.seed, index])
+        scan_perception = ScanPerception(params.r, params.rs, params.gamma)
+        return SimulatedScanPerception(scenario.world, lidar, scan_perception, rng)
+    raise ValueError(f"no perception for sensing {sens.type!r} in {scenario.dimension}D")
 
 
 def run_scenario(
@@ -210,12 +243,13 @@ def run_scenario(
     sim = scenario.simulation
     runs: list[RunResult] = []
     fam = family(scenario.controller_type)
+    overrides = fam.overrides_for(scenario.controller_params, scenario.sensing.type)
     for i, x0 in enumerate(starts):
         params = fam.params_for_start(
             scenario.world,
             scenario.radius,
             scenario.safety_margin,
-            scenario.controller_params,
+            overrides,
             x0,
         )
 
@@ -235,6 +269,8 @@ def run_scenario(
                 max_speed=scenario.max_speed,
                 offset=scenario.target,
                 progress=report,
+                perception=perception_for(scenario, params, i),
+                control_rate=sim.control_rate,
             )
         )
         if progress is not None:
