@@ -3,7 +3,8 @@
 Run: ``python benchmarks/bench_control.py``.  Prints µs per step for a map of 10 mixed
 obstacles, in the three situations that cost differently (far from obstacles, in the
 move-to-target band, in avoidance), the share of it spent in the geometry query, and
-the wall time of every start of the Fig. 3.7 scenario.
+the control step from one 360-beam LiDAR scan (Algorithm 2), and the wall time of every
+start of the Fig. 3.7 scenario.
 """
 
 from __future__ import annotations
@@ -17,8 +18,10 @@ import numpy as np
 from hybridnav.campaign.worlds import random_convex_world_2d, random_free_points
 from hybridnav.control.convex2d import ConvexState, HybridConvex2D, params_for_start
 from hybridnav.perception.map2d import MapPerception
+from hybridnav.perception.scan2d import ScanPerception
 from hybridnav.runner import run_scenario
 from hybridnav.scenario import load_scenario
+from hybridnav.sensors.lidar2d import Lidar2D
 
 
 def per_call_us(fn: Callable[[], object], n: int = 20_000, batches: int = 7) -> float:
@@ -70,6 +73,25 @@ def main() -> None:
 
         us = per_call_us(step)
         print(f"  control step, {label:31s} {us:6.2f} µs  (geometry {geo / us:4.0%})")
+
+    # the sensor-based step (Algorithm 2): one 360-beam scan in hand, then J check + u
+    lidar = Lidar2D(range=1.5, resolution_deg=1.0)
+    scan = lidar.scan(world.scene, band)
+    scan_perception = ScanPerception(params.r, params.rs, params.gamma)
+    scan_us = per_call_us(lambda: lidar.scan(world.scene, band))
+    obs_us = per_call_us(lambda: scan_perception.observe_scan(scan, band))
+
+    def sensor_step() -> object:
+        obs = scan_perception.observe_scan(scan, band)
+        q = ConvexState(0, -1)
+        if ctrl.in_jump_set(band, q, obs):
+            q = ctrl.jump(band, q, obs)
+        return ctrl.flow(band, q, obs)
+
+    step_us = per_call_us(sensor_step)
+    print(f"sensor-based (360 beams, Rs = 1.5 m): scan {scan_us:6.2f} µs, "
+          f"ScanPerception.observe_scan {obs_us:6.2f} µs, control step from the scan "
+          f"{step_us:6.2f} µs")
 
     sc = load_scenario("fig3-7")
     t0 = time.perf_counter()

@@ -417,13 +417,21 @@ def test_rule(tmp_path: Path, path: str, value: Any, key: str, fragment: str) ->
     assert err.file == str(tmp_path / "scen.yaml")
 
 
-def test_lidar_with_range_is_not_available_yet(tmp_path: Path) -> None:
+def test_lidar_sensing_loads(tmp_path: Path) -> None:
     doc = with_change("sensing", {"type": "lidar", "range": 1.5, "resolution_deg": 0.5})
+    path = tmp_path / "scen.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    sc = load_scenario(path)
+    assert sc.sensing.type == "lidar" and sc.sensing.range == 1.5
+
+
+def test_lidar_range_must_see_the_whole_band(tmp_path: Path) -> None:
+    doc = with_change("sensing", {"type": "lidar", "range": 0.3, "resolution_deg": 0.5})
     err = errors_of(tmp_path, doc)
-    assert err.key == "sensing.type" and "not available yet" in err.rule
+    assert err.key == "sensing.range" and "ra + γ" in err.rule
 
 
-def test_3d_keys_parse_then_are_refused_clearly(tmp_path: Path) -> None:
+def test_3d_scenarios_load_and_are_checked(tmp_path: Path) -> None:
     doc: dict[str, Any] = {
         "dimension": 3,
         "robot": {"radius": 0.2, "start": [-10.0, 0.0, 0.0]},
@@ -436,8 +444,14 @@ def test_3d_keys_parse_then_are_refused_clearly(tmp_path: Path) -> None:
         ],
         "controller": {"type": "hybrid_sphere_3d", "safety_margin": 0.1},
     }
+    # the sphere-world law needs a sphere world: the ellipsoid is refused by name
     err = errors_of(tmp_path, doc)
-    assert err.key == "controller.type" and "not available yet" in err.rule
+    assert err.key == "obstacles[1]", str(err)
+    doc["controller"]["type"] = "hybrid_convex_3d"
+    path = tmp_path / "ok.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    sc = load_scenario(path)
+    assert sc.dimension == 3 and sc.world.dimension == 3 and len(sc.world.obstacles) == 4
     doc["controller"]["type"] = "hybrid_convex_2d"
     err = errors_of(tmp_path, doc)
     assert err.key == "controller.type" and "2D controller" in err.rule
@@ -564,6 +578,7 @@ def test_every_schema_key_is_documented() -> None:
         mod.PolytopeModel,
         mod.ControllerModel,
         mod.Convex2DKeys,
+        mod.Convex3DKeys,
         mod.SensingModel,
         mod.SimulationModel,
     ]

@@ -1,4 +1,4 @@
-"""The ``hybridnav`` command line: ``run``, ``check``, ``list``.
+"""The ``hybridnav`` command line: ``run``, ``check``, ``list``, ``reproduce``.
 
 Exit statuses (INTERFACE.md): 0 every run reached the target without collision; 1 the
 scenario ran and some run did not; 2 the input or the call was invalid, with a one-line
@@ -204,6 +204,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     scenario = _load(args.scenario)
     label = args.scenario
+    if args.animate and args.out is None:
+        raise HybridnavError("--animate: needs --out DIR to write the animation into")
     out_dir = Path(args.out) if args.out is not None else None
     if out_dir is not None:  # fail before the runs, not after them
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -229,9 +231,48 @@ def _cmd_run(args: argparse.Namespace) -> int:
         log = sys.stderr if args.json else sys.stdout
         try:
             _write_figures(scenario, result, out_dir, log)
+            if args.animate:
+                _write_animation(scenario, result, out_dir, log)
         except BrokenPipeError:
             _silence_stdout()
     return status
+
+
+def _write_animation(scenario: Scenario, result: Any, out_dir: Path, log: IO[str]) -> None:
+    from hybridnav.reproduce import _has_ffmpeg, _sensor_of
+    from hybridnav.viz.animation import animate_run
+
+    if scenario.dimension != 2:
+        print(f"--animate: no animation for a {scenario.dimension}D scenario yet", file=log)
+        return
+    sensor = _sensor_of(scenario, result)
+    lidar, perception = sensor if sensor is not None else (None, None)
+    suffix = ".mp4" if _has_ffmpeg() else ".gif"
+    path = animate_run(
+        scenario, result, out_dir / f"{scenario.name}{suffix}", lidar=lidar, perception=perception
+    )
+    print(f"wrote {path}", file=log)
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from hybridnav.reproduce import CHAPTERS, reproduce
+
+    if args.chapter not in CHAPTERS:
+        raise HybridnavError(
+            f"chapter: unknown chapter {args.chapter!r} (available: {', '.join(sorted(CHAPTERS))})"
+        )
+    log_to = sys.stderr if args.json else sys.stdout
+    index = reproduce(
+        args.chapter,
+        Path(args.out),
+        animate=args.animate,
+        only=args.only,
+        log=lambda line: print(line, file=log_to, flush=True),
+    )
+    if args.json:
+        _dump_json(index, sys.stdout)
+    ok = all(f["all_reached"] and not f["any_collision"] for f in index["figures"])
+    return EXIT_OK if ok else EXIT_FAILED_RUN
 
 
 def _write_figures(scenario: Scenario, result: Any, out_dir: Path, log: IO[str]) -> None:
@@ -257,7 +298,9 @@ def _check_report(scenario: Scenario) -> dict[str, Any]:
         scenario.world,
         scenario.radius,
         scenario.safety_margin,
-        fam.overrides_for(scenario.controller_params, scenario.sensing.type),
+        fam.overrides_for(
+            scenario.controller_params, scenario.sensing.type, scenario.sensing.noise_std
+        ),
         scenario.starts_centered,
     )
 
@@ -396,7 +439,28 @@ def build_parser() -> argparse.ArgumentParser:
         help="print exactly one JSON object on standard output (the INTERFACE.md result)",
     )
     p_run.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p_run.add_argument(
+        "--animate",
+        action="store_true",
+        help="with --out: also write an animation of the runs (MP4 with imageio-ffmpeg, "
+        "else GIF), with the LiDAR beams for a LiDAR scenario",
+    )
     p_run.set_defaults(func=_cmd_run)
+
+    p_rep = sub.add_parser(
+        "reproduce",
+        help="regenerate the figures of a thesis chapter",
+        description="Run every shipped scenario of a thesis chapter and write its figures "
+        "into DIR/<scenario>/, with DIR/index.json naming the thesis figure of each file.",
+    )
+    p_rep.add_argument("chapter", metavar="CHAPTER", help="chapter3 or chapter5")
+    p_rep.add_argument("--out", metavar="DIR", required=True, help="where to write")
+    p_rep.add_argument("--animate", action="store_true", help="also write animations")
+    p_rep.add_argument(
+        "--only", nargs="+", metavar="SCENARIO", help="only these scenarios of the chapter"
+    )
+    p_rep.add_argument("--json", action="store_true", help="print the index as JSON")
+    p_rep.set_defaults(func=_cmd_reproduce)
 
     p_check = sub.add_parser(
         "check",

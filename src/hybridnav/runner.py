@@ -127,11 +127,14 @@ def run_start(
     """
     wall0 = time.perf_counter()
     ctrl = controller if controller is not None else HybridConvex2D(params)
-    system = ClosedLoop(
-        ctrl,
-        perception if perception is not None else MapPerception(world),
-        SingleIntegrator(max_speed),
-    )
+    if perception is None:
+        if world.dimension == 3:
+            from hybridnav.perception.map3d import MapPerception3D
+
+            perception = MapPerception3D(world)
+        else:
+            perception = MapPerception(world)
+    system = ClosedLoop(ctrl, perception, SingleIntegrator(max_speed))
     clearance_at = world.scene.clearance
     r = params.r
 
@@ -208,12 +211,23 @@ def run_family_start(
     )
 
 
+def smoothing_beams(sensing: Any) -> int:
+    """The scan smoothing a sensing spec asks for: its ``smoothing_beams`` if given,
+    else 5 beams with range noise and none without (see ScanPerception.smoothing_beams)."""
+    given = getattr(sensing, "smoothing_beams", None)
+    if given is not None:
+        return int(given)
+    return 5 if sensing.noise_std > 0.0 else 1
+
+
 def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | None:
     """The perception a scenario's ``sensing`` asks for, for the run of start ``index``.
 
     ``map``: None (the runner uses the exact map).  ``lidar``: a simulated 2D LiDAR on the
     true world, scan by scan, with its own random stream seeded by (seed, index), so
-    every start is reproducible on its own and runs do not share noise.
+    every start is reproducible on its own and runs do not share noise; in 3D a
+    simulated 3D range sensor (:class:`~hybridnav.sensors.lidar3d.Lidar3D`) and
+    :class:`~hybridnav.perception.scan3d.ScanPerception3D`, the same way.
     """
     sens = scenario.sensing
     if sens.type == "map":
@@ -229,8 +243,39 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
             noise_std=sens.noise_std,
         )
         rng = np.random.default_rng([sens.seed, index])
-        scan_perception = ScanPerception(params.r, params.rs, params.gamma)
+        scan_perception = ScanPerception(
+            params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams(sens)
+        )
         return SimulatedScanPerception(scenario.world, lidar, scan_perception, rng)
+    # -- 3D lidar (chapter 5, Algorithm 5): a point cloud per control update -------------
+    if sens.type == "lidar" and scenario.dimension == 3:
+        from hybridnav.perception.scan3d import (
+            DEFAULT_AZIMUTH_RESOLUTION_DEG,
+            DEFAULT_ELEVATION_RESOLUTION_DEG,
+            ScanPerception3D,
+            SimulatedScanPerception3D,
+        )
+        from hybridnav.sensors.lidar3d import Lidar3D
+
+        assert sens.range is not None
+        lidar3d = Lidar3D(
+            range=sens.range,
+            azimuth_resolution_deg=(
+                sens.resolution_deg
+                if sens.resolution_deg is not None
+                else DEFAULT_AZIMUTH_RESOLUTION_DEG
+            ),
+            elevation_resolution_deg=(
+                sens.elevation_resolution_deg
+                if sens.elevation_resolution_deg is not None
+                else DEFAULT_ELEVATION_RESOLUTION_DEG
+            ),
+            noise_std=sens.noise_std,
+        )
+        rng = np.random.default_rng([sens.seed, index])
+        cloud_perception = ScanPerception3D(params.r, params.rs, params.gamma)
+        return SimulatedScanPerception3D(scenario.world, lidar3d, cloud_perception, rng)
+    # -- end 3D lidar ---------------------------------------------------------------------
     raise ValueError(f"no perception for sensing {sens.type!r} in {scenario.dimension}D")
 
 
@@ -243,7 +288,9 @@ def run_scenario(
     sim = scenario.simulation
     runs: list[RunResult] = []
     fam = family(scenario.controller_type)
-    overrides = fam.overrides_for(scenario.controller_params, scenario.sensing.type)
+    overrides = fam.overrides_for(
+        scenario.controller_params, scenario.sensing.type, scenario.sensing.noise_std
+    )
     for i, x0 in enumerate(starts):
         params = fam.params_for_start(
             scenario.world,

@@ -78,7 +78,7 @@ CONTROLLER_TYPES: Mapping[str, int | None] = types.MappingProxyType(
 AVAILABLE_CONTROLLERS = FAMILY_NAMES
 """The controller types this version can run."""
 
-AVAILABLE_SENSING = frozenset({"map"})
+AVAILABLE_SENSING = frozenset({"map", "lidar"})
 """The sensing types this version can run."""
 
 AVAILABLE_MODELS = frozenset({"single_integrator"})
@@ -248,10 +248,29 @@ class Convex2DKeys(_Model):
     s: Vector | None = None
     dwell_time: NonNegative | None = None
     max_jumps: Annotated[int, Field(ge=1)] | None = None
+    online_gammas: bool | None = None
+    p: Positive | None = None
+
+
+class Convex3DKeys(_Model):
+    """The keys ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d`` take (chapter 5)."""
+
+    gamma: Positive | None = None
+    gamma_s: Positive | None = None
+    gamma_a: Positive | None = None
+    epsilon: Positive | None = None
+    kappa_s: Positive | None = None
+    kappa_r: Positive | None = None
+    dwell_time: NonNegative | None = None
+    max_jumps: Annotated[int, Field(ge=1)] | None = None
 
 
 CONTROLLER_KEY_MODELS: Mapping[str, type[_Model]] = types.MappingProxyType(
-    {"hybrid_convex_2d": Convex2DKeys}
+    {
+        "hybrid_convex_2d": Convex2DKeys,
+        "hybrid_convex_3d": Convex3DKeys,
+        "hybrid_sphere_3d": Convex3DKeys,
+    }
 )
 """The schema of the type-specific keys of each available controller."""
 
@@ -265,6 +284,7 @@ class SensingModel(_Model):
     elevation_resolution_deg: Positive | None = None
     noise_std: NonNegative = 0.0
     seed: Annotated[int, Field(ge=0)] = 0
+    smoothing_beams: Annotated[int, Field(ge=1)] | None = None
 
 
 class SimulationModel(_Model):
@@ -345,6 +365,9 @@ class SensingSpec:
     noise_std: float = 0.0
     seed: int = 0
     elevation_resolution_deg: float | None = None
+    smoothing_beams: int | None = None
+    """Beams averaged into each range before the perception's minimum (None: 5 with
+    noise, 1 without)."""
 
 
 @dataclass(frozen=True)
@@ -769,8 +792,13 @@ def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
             raise chk.error(
                 ("sensing", "range"), "required when sensing.type is lidar (the sensing radius Rs)"
             )
+        if s.smoothing_beams is not None and s.smoothing_beams % 2 == 0:
+            raise chk.error(
+                ("sensing", "smoothing_beams"),
+                f"must be an odd number of beams (centred on each beam), got {s.smoothing_beams}",
+            )
     else:
-        for key in ("range", "resolution_deg", "elevation_resolution_deg"):
+        for key in ("range", "resolution_deg", "elevation_resolution_deg", "smoothing_beams"):
             if getattr(s, key) is not None:
                 raise chk.error(
                     ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
@@ -793,6 +821,7 @@ def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
         noise_std=s.noise_std,
         seed=s.seed,
         elevation_resolution_deg=s.elevation_resolution_deg,
+        smoothing_beams=s.smoothing_beams,
     )
 
 
@@ -840,7 +869,15 @@ def _build_shape(kind: str, spec: Any, loc: tuple[str | int, ...], chk: _Checker
                         f"must exceed min in every coordinate: coordinate {c} has "
                         f"min = {lo!r}, max = {hi!r}",
                     )
+            if len(spec.min) == 3:
+                return geometry.Box3D(tuple(spec.min), tuple(spec.max))
             return geometry.Box(tuple(spec.min), tuple(spec.max))
+        if kind == "sphere":
+            return geometry.Sphere(tuple(spec.center), spec.radius)
+        if kind == "ellipsoid":
+            return geometry.Ellipsoid(tuple(spec.center), tuple(spec.semi_axes))
+        if kind == "polytope":
+            return geometry.Polytope(tuple(tuple(v) for v in spec.vertices))
     except ValueError as e:
         raise chk.error(loc, str(e)) from None
     raise chk.error(loc, f"{kind} is not available yet in this version")
@@ -855,12 +892,15 @@ def _world(doc: ScenarioFile, target: tuple[float, ...], chk: _Checker) -> Any:
     for i, item in enumerate(doc.obstacles or []):
         kind, spec = item.choice()
         obstacles.append(_build_shape(kind, spec, ("obstacles", i, kind), chk))
-    workspace = None
+    workspace: Any = None
     if doc.workspace is not None:
         kind, spec = doc.workspace.choice()
         shape = _build_shape(kind, spec, ("workspace", kind), chk)
         try:
-            workspace = geometry.Workspace(shape)
+            if isinstance(shape, geometry.Sphere | geometry.Box3D):
+                workspace = geometry.Workspace3D(shape)
+            else:
+                workspace = geometry.Workspace(shape)
         except ValueError as e:
             raise chk.error(("workspace", kind), str(e)) from None
     try:
@@ -946,13 +986,21 @@ def _controller_check(
     from hybridnav.control.registry import family
 
     fam = family(ctype)
-    overrides = fam.overrides_for(params, sensing.type)
+    overrides = fam.overrides_for(params, sensing.type, sensing.noise_std)
     rs = safety_margin
     for x0, loc in zip(centered, start_keys, strict=True):
         try:
             p = fam.params_for_start(world, radius, safety_margin, overrides, x0)
             if simulation.control_rate is not None:
                 fam.sampled_data_check(p, world, centered, simulation.control_rate, max_speed)
+            if fam.noise_check is not None:
+                fam.noise_check(p, sensing.noise_std)
+            if sensing.range is not None and not sensing.range > p.ra + p.gamma:
+                raise chk.error(
+                    ("sensing", "range"),
+                    f"the sensing radius Rs = {sensing.range:g} must exceed ra + γ = "
+                    f"{p.ra + p.gamma:.6g} so the γ-band of an obstacle is seen whole (§3.5)",
+                )
         except ParameterError as e:
             err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
             err.line = _line_of(chk.node, _key_loc(err.key))
@@ -978,8 +1026,22 @@ def _scenario(
     starts = _robot(doc, chk)
     sensing = _sensing(doc, chk)
     simulation = _simulation(doc, chk)
-    if dim != 2:  # pragma: no cover - no 3D controller is available yet
-        raise chk.error(("dimension",), "3D scenarios are not available yet in this version")
+    # -- 3D lidar (chapter 5, §5.6; perception/scan3d.py) --------------------------------
+    # resolution_deg is the azimuth spacing, elevation_resolution_deg the ring spacing
+    # (both 2° by default, set in runner.perception_for); Rs > ra + γ is checked with the
+    # controller's parameters in _controller_check, as for 2D.
+    if dim == 3 and sensing.type == "lidar":
+        if getattr(sensing, "smoothing_beams", None) is not None:
+            raise chk.error(
+                ("sensing", "smoothing_beams"),
+                "applies to 2D lidar only (the 3D scan perception does not smooth ranges)",
+            )
+    elif dim == 3 and sensing.type != "map":
+        raise chk.error(
+            ("sensing", "type"),
+            f"{sensing.type!r} sensing is not available yet for 3D scenarios (use map or lidar)",
+        )
+    # -- end 3D lidar ---------------------------------------------------------------------
     target = tuple(float(c) for c in doc.target) if doc.target is not None else (0.0,) * dim
     world = _world(doc, target, chk)
     if doc.robot.start is not None:

@@ -67,21 +67,21 @@ class World:
         """The packed, fast-query form of this world (Scene2D or Scene3D)."""
         if self.dimension == 2:
             return Scene2D(self.obstacles, self.workspace)
-        from hybridnav.geometry import Scene3D  # type: ignore[attr-defined]
+        from hybridnav.geometry import Scene3D
 
         return Scene3D(self.obstacles, self.workspace)
 
     def _shape_distance(self, a: Any, b: Any) -> float:
         if self.dimension == 2:
             return shape_distance(a, b)
-        from hybridnav.geometry import shape_distance_3d  # type: ignore[attr-defined]
+        from hybridnav.geometry import shape_distance_3d
 
         return float(shape_distance_3d(a, b))
 
     def _workspace_distance_to(self, o: Any) -> float:
         if self.dimension == 2:
             return workspace_distance_to(self.workspace, o)
-        from hybridnav.geometry import workspace_distance_to_3d  # type: ignore[attr-defined]
+        from hybridnav.geometry import workspace_distance_to_3d
 
         return float(workspace_distance_to_3d(self.workspace, o))
 

@@ -168,7 +168,10 @@ def test_polygon_closest_point(shape: Polygon | Box, p: tuple) -> None:
         assert math.hypot(p[0] - a.x, p[1] - a.y) == pytest.approx(d, abs=_tol(shape, p))
         if shape.is_convex:
             assert cnt == 1
-            assert q == pytest.approx(np.array([a.x, a.y]), abs=1e-9 * max(1, shape.size))
+            # Π is found by comparing squared distances, which resolve the point only to
+            # about d·√eps (two feet whose d² round to the same double are a tie)
+            tol_q = 1e-9 * max(1, shape.size) + 4.0 * d * math.sqrt(np.finfo(float).eps)
+            assert q == pytest.approx(np.array([a.x, a.y]), abs=tol_q)
 
 
 @SETTINGS

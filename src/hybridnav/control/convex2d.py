@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import SolverConfig
-from hybridnav.perception.base import Observation, Perception
+from hybridnav.perception.base import Observation, Perception2D
 from hybridnav.world import World, obstacle_label
 
 TIE_TOLERANCE = 1e-9
@@ -179,7 +179,7 @@ class HybridConvex2D:
         return min(max(obs.d - self._ra, 0.1 * self.params.gamma), self.params.gamma)
 
     def step(
-        self, x: NDArray[np.float64], q: ConvexState, perception: Perception
+        self, x: NDArray[np.float64], q: ConvexState, perception: Perception2D
     ) -> tuple[tuple[float, float], ConvexState]:
         """One control update as a robot runs it: jump if ξ ∈ J, then u (Algorithm 1)."""
         obs = perception.observe(x)
@@ -594,6 +594,48 @@ def sampled_data_check(
             f"{v:.3g} m/s at {control_rate:g} Hz), not below min(γa, γs − γa) = "
             f"{limit:.3g} m: raise control_rate above {need_rate:.3g} Hz or set "
             f"robot.max_speed below {limit * control_rate:.3g} m/s",
+        )
+
+
+def sensing_defaults(sensing_type: str, noise_std: float) -> dict[str, Any]:
+    """Controller keys a sensing type implies (a file's own keys take precedence).
+
+    From a noiseless scan, Algorithm 1's on-line layers: γs = d − ra and γa = p·γs at each
+    switch.  With range noise they are not used: a switch is detected at the band's
+    edge, so the on-line γs is ≈ γ and γ − γs falls below the noise, and a switch deep
+    in the band (a re-entry right after a noisy exit) shrinks γs and γa further — the
+    fixed layers, checked by :func:`noise_check`, keep §3.6's rule instead.
+    """
+    if sensing_type == "lidar":
+        return {"online_gammas": noise_std == 0.0}
+    return {}
+
+
+NOISE_FACTOR = 2.0
+"""The layers must exceed NOISE_FACTOR·σ of the range noise (§3.6)."""
+
+
+def noise_check(params: Convex2DParams, noise_std: float) -> None:
+    """§3.6: with range noise ±δ, γ − γs > δ and γa > δ; δ is taken as 2σ."""
+    if noise_std <= 0.0:
+        return
+    delta = NOISE_FACTOR * noise_std
+    if params.online_gammas:
+        raise ParameterError(
+            "online_gammas",
+            "on-line layers (Algorithm 1) put γs at the band's edge, so γ − γs cannot "
+            f"exceed the noise δ = 2σ = {delta:.3g}; use fixed layers (online_gammas: false)",
+        )
+    if not params.gamma_a > delta:
+        raise ParameterError(
+            "gamma_a",
+            f"γa = {params.gamma_a:.3g} must exceed the range noise δ = 2σ = {delta:.3g} (§3.6)",
+        )
+    if not params.gamma - params.gamma_s > delta:
+        raise ParameterError(
+            "gamma_s",
+            f"γ − γs = {params.gamma - params.gamma_s:.3g} must exceed the range noise "
+            f"δ = 2σ = {delta:.3g} (§3.6)",
         )
 
 

@@ -9,7 +9,7 @@ it.  Later chapters add their families here; nothing else dispatches on the type
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from hybridnav.hybrid.solver import SolverConfig
@@ -34,12 +34,19 @@ class ControllerFamily:
     sampled_data_check: Callable[[Any, Any, Sequence[Sequence[float]], float, float | None], None]
     """(params, world, starts, control_rate, max_speed) -> None; raises ParameterError
     when the control period is too long for the layers (SPEC §5)."""
-    sensing_defaults: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-    """Controller keys implied by a sensing type unless the file sets them."""
+    sensing_defaults: Callable[[str, float], Mapping[str, Any]] | None = None
+    """(sensing type, noise σ) -> controller keys implied by the sensing unless the file
+    sets them."""
+    noise_check: Callable[[Any, float], None] | None = None
+    """(params, noise σ) -> None; raises ParameterError when the layers are not wider
+    than the range noise (§3.6)."""
 
-    def overrides_for(self, given: Mapping[str, Any], sensing_type: str) -> dict[str, Any]:
-        """The controller keys of a scenario with the sensing type's defaults added."""
-        return {**self.sensing_defaults.get(sensing_type, {}), **given}
+    def overrides_for(
+        self, given: Mapping[str, Any], sensing_type: str, noise_std: float = 0.0
+    ) -> dict[str, Any]:
+        """The controller keys of a scenario with the sensing's defaults added."""
+        implied = self.sensing_defaults(sensing_type, noise_std) if self.sensing_defaults else {}
+        return {**implied, **given}
 
 
 def _convex2d() -> ControllerFamily:
@@ -53,13 +60,43 @@ def _convex2d() -> ControllerFamily:
         make_controller=convex2d.HybridConvex2D,
         solver_config=convex2d.solver_config,
         sampled_data_check=convex2d.sampled_data_check,
-        # Algorithm 1 chooses γs and γa on line when the world is only seen by a scan
-        sensing_defaults={"lidar": {"online_gammas": True}},
+        sensing_defaults=convex2d.sensing_defaults,
+        noise_check=convex2d.noise_check,
+    )
+
+
+def _convex3d() -> ControllerFamily:
+    from hybridnav.control import convex3d
+
+    return ControllerFamily(
+        name="hybrid_convex_3d",
+        dimension=3,
+        params_for_start=convex3d.params_for_start,
+        check_report=convex3d.check_report,
+        make_controller=convex3d.HybridConvex3D,
+        solver_config=convex3d.solver_config,
+        sampled_data_check=convex3d.sampled_data_check,
+    )
+
+
+def _sphere3d() -> ControllerFamily:
+    from hybridnav.control import convex3d
+
+    return ControllerFamily(
+        name="hybrid_sphere_3d",
+        dimension=3,
+        params_for_start=convex3d.sphere_params_for_start,
+        check_report=convex3d.sphere_check_report,
+        make_controller=convex3d.HybridSphere3D,
+        solver_config=convex3d.solver_config,
+        sampled_data_check=convex3d.sampled_data_check,
     )
 
 
 _FACTORIES: dict[str, Callable[[], ControllerFamily]] = {
     "hybrid_convex_2d": _convex2d,
+    "hybrid_convex_3d": _convex3d,
+    "hybrid_sphere_3d": _sphere3d,
 }
 
 FAMILY_NAMES = frozenset(_FACTORIES)

@@ -9,59 +9,31 @@ all of them in one compiled call on one packed float64 array.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Any
+import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hybridnav._numba import fast_entry, pack_scene
 from hybridnav.geometry import _kernels2d as _k
+from hybridnav.geometry import _raycast2d as _rc
 from hybridnav.geometry.shapes2d import Box, Disk, Ellipse, Polygon, Shape2D, Workspace
 
 __all__ = ["Scene2D"]
 
 
-def _entry(fn: Any) -> Callable[..., Any]:
-    """The compiled CPython wrapper of a numba kernel with one explicit signature.
-
-    Calling it skips the dispatcher's argument typing (~0.15 µs of a ~0.5 µs call).
-    That is safe here because the only array argument is the scene's own float64
-    buffer; the scalar arguments are still converted (or refused with TypeError) by
-    the wrapper.  Falls back to the dispatcher if numba's internals differ.
-    """
-    try:
-        (sig,) = fn.signatures
-        ep = fn.overloads[sig].entry_point
-    except (AttributeError, KeyError, TypeError, ValueError):
-        return fn
-    return ep if callable(ep) else fn
-
-
-_observe = _entry(_k.scene_observe)
-_clearance = _entry(_k.scene_clearance)
-_workspace_distance = _entry(_k.scene_workspace_distance)
-_closest = _entry(_k.scene_closest)
-_segment_distance = _entry(_k.scene_segment_distance)
+_observe = fast_entry(_k.scene_observe)
+_clearance = fast_entry(_k.scene_clearance)
+_workspace_distance = fast_entry(_k.scene_workspace_distance)
+_closest = fast_entry(_k.scene_closest)
+_segment_distance = fast_entry(_k.scene_segment_distance)
+_ray_cast = fast_entry(_rc.scene_ray_cast)
 
 
 def _pack(obstacles: Sequence[Shape2D], workspace: Workspace | None) -> NDArray[np.float64]:
-    """The scene layout of :mod:`._kernels2d`: header, offsets, then the records."""
-    n = len(obstacles)
-    recs = [o._rec for o in obstacles]
-    if workspace is not None:
-        recs.append(workspace._rec)
-    head = np.empty(2 + 2 * n)
-    head[0] = n
-    off = len(head)
-    for i, r in enumerate(recs[:n]):
-        head[2 + i] = off
-        off += len(r)
-    head[1] = off if workspace is not None else -1.0
-    head[2 + n :] = [o.distance((0.0, 0.0)) for o in obstacles]  # d(0, O_i)
-    data = np.concatenate([head, *recs]) if recs else head
-    data = np.ascontiguousarray(data, dtype=np.float64)
-    data.setflags(write=False)
-    return data
+    """The packed scene of the kernels (see :func:`hybridnav._numba.pack_scene`)."""
+    return pack_scene(obstacles, workspace, (0.0, 0.0))
 
 
 class Scene2D:
@@ -157,6 +129,88 @@ class Scene2D:
         }
         _k.scene_observe_many(
             self._data, pts, out["k"], out["d"], out["cx"], out["cy"], out["count"], out["seg_d"]
+        )
+        return out
+
+    def ray_cast(
+        self,
+        px: float,
+        py: float,
+        angle_min: float,
+        angle_increment: float,
+        n: int,
+        max_range: float,
+        out: NDArray[np.float64] | None = None,
+    ) -> NDArray[np.float64]:
+        """The range scan of a sensor at p: the thesis's rg(p, θ) (3.33) for n bearings.
+
+        Beam i has the world-frame bearing θ_i = angle_min + i·angle_increment; entry i
+        is the distance from p along θ_i to the first point of ∂O_W — every obstacle
+        and, when the scene has a workspace, the boundary ∂W of O_0 — or +inf when there
+        is none within max_range (the sensing radius Rs; REP 117's "no return", so
+        rg = min(Rs, value)).  The detected points are λ(p, θ_i) = p + out[i](cos θ_i,
+        sin θ_i) (3.34).  Exact against polygons, boxes, disks and ellipses (a ray
+        tangent to a disk or an ellipse within a relative 1e-12 counts as a hit).  From a
+        point in an obstacle (boundary included) or outside W every beam is 0.
+
+        One compiled call (an angular raster, see :mod:`._raycast2d`).  ``out``, a
+        C-contiguous writable float64 array of shape (n,), receives the ranges and is
+        returned; otherwise a new array is allocated.  angle_increment must be finite
+        and > 0, max_range > 0 (inf allowed).
+        """
+        if out is None:
+            out = np.empty(n)
+        elif (
+            out.shape != (n,)
+            or out.dtype != np.float64
+            or not out.flags.c_contiguous
+            or not out.flags.writeable
+        ):
+            # (the compiled entry would write a strided view as if it were contiguous)
+            raise ValueError(
+                f"out must be a writable C-contiguous float64 array of shape ({n},), got "
+                f"{out.dtype} {out.shape} (contiguous: {out.flags.c_contiguous})"
+            )
+        if not (angle_increment > 0.0 and angle_increment < math.inf):
+            raise ValueError(f"angle_increment must be finite and > 0, got {angle_increment!r}")
+        if not max_range > 0.0:
+            raise ValueError(f"max_range must be > 0, got {max_range!r}")
+        if not math.isfinite(angle_min):
+            raise ValueError(f"angle_min must be finite, got {angle_min!r}")
+        _ray_cast(self._data, px, py, angle_min, angle_increment, max_range, out)
+        return out
+
+    def ray_cast_many(
+        self,
+        origins: ArrayLike,
+        angle_min: ArrayLike,
+        angle_increment: float,
+        n: int,
+        max_range: float,
+    ) -> NDArray[np.float64]:
+        """:meth:`ray_cast` from every row of an (M, 2) array of origins, in one call.
+
+        ``angle_min`` is one bearing for all scans or one per origin (shape (M,), e.g.
+        heading + the sensor's first bearing).  Returns an (M, n) array.
+        """
+        pts = np.array(origins, dtype=np.float64, order="C")
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise ValueError(f"origins must have shape (M, 2), got {pts.shape}")
+        m = pts.shape[0]
+        amins = np.array(np.broadcast_to(np.asarray(angle_min, dtype=np.float64), (m,)))
+        if not np.all(np.isfinite(amins)) or not np.all(np.isfinite(pts)):
+            raise ValueError("origins and angle_min must be finite")
+        if not (angle_increment > 0.0 and angle_increment < math.inf):
+            raise ValueError(f"angle_increment must be finite and > 0, got {angle_increment!r}")
+        if not max_range > 0.0:
+            raise ValueError(f"max_range must be > 0, got {max_range!r}")
+        if int(n) < 0:
+            raise ValueError(f"n must be >= 0, got {n!r}")
+        out = np.empty((m, int(n)))
+        pts.setflags(write=False)
+        amins.setflags(write=False)
+        _rc.scene_ray_cast_many(
+            self._data, pts, amins, float(angle_increment), float(max_range), out
         )
         return out
 

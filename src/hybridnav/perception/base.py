@@ -36,14 +36,6 @@ class Observation(NamedTuple):
     """d(Ls(x, 0), O_k): distance from the segment joining x and the target to O_k."""
 
 
-class Perception(Protocol):
-    """Anything that can answer :class:`Observation` questions at a position."""
-
-    def observe(self, x: NDArray[np.float64]) -> Observation:
-        """The observation at robot position x (target frame)."""
-        ...
-
-
 class Observation3D(NamedTuple):
     """What the chapter-5 controller asks at x ∈ R³ (Algorithm 5), in one query."""
 
@@ -61,3 +53,20 @@ class Observation3D(NamedTuple):
     """d(Ls(x, 0), O_k)."""
     d0: float
     """d(x, O_0): distance to the complement of a bounded workspace; inf if unbounded."""
+
+
+class Perception(Protocol):
+    """Anything that answers a controller's questions at a position: an
+    :class:`Observation` in 2D, an :class:`Observation3D` in 3D."""
+
+    def observe(self, x: NDArray[np.float64]) -> Observation | Observation3D:
+        """The observation at robot position x (target frame)."""
+        ...
+
+
+class Perception2D(Protocol):
+    """A perception for the 2D controllers: answers with an :class:`Observation`."""
+
+    def observe(self, x: NDArray[np.float64]) -> Observation:
+        """The observation at robot position x (target frame)."""
+        ...

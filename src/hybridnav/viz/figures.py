@@ -18,14 +18,19 @@ from matplotlib.figure import Figure
 
 from . import _draw
 from ._protocols import ControllerLike, PerceptionLike, WorldLike
+from .html3d import write_trajectory_html
 from .regions import DEFAULT_RESOLUTION, plot_region_map, region_window
+from .style import jump_legend_handles
 from .timeseries import plot_distance, plot_norm
 from .trajectory import plot_trajectories, trajectory_limits
+from .trajectory3d import mode_legend_handles_3d, norm_rise, plot_trajectories_3d
 
 log = logging.getLogger(__name__)
 
 DPI = 150
 FIGURE_KINDS: tuple[str, ...] = ("trajectory", "distance", "norm", "regions")
+FIGURE_KINDS_3D: tuple[str, ...] = ("trajectory", "distance", "norm")
+"""The PNGs of a 3D scenario; ``{name}-trajectory.html`` follows when plotly is there."""
 
 
 def new_figure(width: float, height: float) -> Figure:
@@ -110,10 +115,16 @@ def write_run_figures(
     classified by ``controller`` / ``perception`` — by default
     ``HybridConvex2D(result.runs[0].params)`` and ``MapPerception(scenario.world)``.
     Creates ``out_dir``; returns the four paths in that order.
+
+    A 3D scenario (``scenario.dimension == 3``, or its world's) writes the figures of
+    :func:`write_run_figures_3d` instead (``controller``, ``perception`` and
+    ``resolution`` are then unused).
     """
     runs = list(result.runs)
     if not runs:
         raise ValueError("write_run_figures: the result has no runs")
+    if scenario_dimension(scenario) == 3:
+        return write_run_figures_3d(scenario, result, out_dir)
     world: WorldLike = scenario.world
     params = runs[0].params
     target = tuple(float(v) for v in scenario.target)
@@ -184,3 +195,83 @@ def write_run_figures(
         ax.text(0.5, 0.5, "no obstacles: no region map", ha="center", va="center")
     save(fig, paths["regions"], tight=True)
     return [paths[kind] for kind in FIGURE_KINDS]
+
+
+def scenario_dimension(scenario: Any) -> int:
+    """2 or 3: ``scenario.dimension``, else its world's ``dimension``, else 2."""
+    dim = getattr(scenario, "dimension", None)
+    if dim is None:
+        dim = getattr(getattr(scenario, "world", None), "dimension", None)
+    return int(dim) if dim is not None else 2
+
+
+def write_run_figures_3d(scenario: Any, result: Any, out_dir: Path) -> list[Path]:
+    """The figures of a 3D scenario (chapter 5): paths, distances and norms, and HTML.
+
+    Writes ``{name}-trajectory.png`` (the 3D paths through the obstacles, Figs. 5.3, 5.4,
+    5.6), ``-distance.png`` (d(x, O_W) with ra and ra + γ, Figs. 5.5, 5.7 left),
+    ``-norm.png`` (‖x‖ on a linear axis, Fig. 5.7 right) and, when plotly is installed,
+    ``-trajectory.html`` (an interactive, self-contained view; otherwise a warning is
+    logged).  Returns the paths written, in that order.
+    """
+    runs = list(result.runs)
+    if not runs:
+        raise ValueError("write_run_figures: the result has no runs")
+    world = scenario.world
+    params = runs[0].params
+    target = tuple(float(v) for v in scenario.target)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    prefix = _safe_name(str(scenario.name))
+    paths = {kind: out / f"{prefix}-{kind}.png" for kind in FIGURE_KINDS_3D}
+    title = str(scenario.name)
+    controller = str(getattr(scenario, "controller_type", ""))
+
+    fig = new_figure(9.5, 6.8)
+    ax = fig.add_subplot(projection="3d")
+    plot_trajectories_3d(ax, world, runs, params, target, legend="right")
+    n = len(runs)
+    ax.set_title(f"{title}: {n} path{'s' if n != 1 else ''} coloured by mode", fontsize=11)
+    save(fig, paths["trajectory"], tight=True)
+
+    def legend_below(ax: Any, out: Any, extra: list[Any]) -> None:
+        handles: list[Any] = [*mode_legend_handles_3d(), *extra]
+        if out.jumps_enter or out.jumps_leave:
+            handles += jump_legend_handles()
+        _draw.place_legend(ax, handles, "below")
+
+    fig = new_figure(8.0, 4.6)
+    ax = fig.add_subplot()
+    series = plot_distance(ax, runs, params, legend=None)
+    legend_below(ax, series, list(series.levels.values()))
+    ax.set_title(f"{title}: distance of the centre to the obstacles", fontsize=11)
+    save(fig, paths["distance"])
+
+    fig = new_figure(8.0, 4.6)
+    ax = fig.add_subplot()
+    series = plot_norm(ax, runs, log=False, legend=None)
+    legend_below(ax, series, [])
+    rise = max(norm_rise(r) for r in runs)
+    note = r"$\|x\|$ " + ("never increases" if rise <= 0.0 else f"rises by up to {rise:.3g} m")
+    if controller == "hybrid_sphere_3d":
+        note += (
+            ", as Theorem 5.2 (iv) states"
+            if rise <= 0.0
+            else " although Theorem 5.2 (iv) says it never does"
+        )
+    ax.text(0.99, 0.97, note, transform=ax.transAxes, ha="right", va="top", fontsize=8)
+    ax.set_title(f"{title}: distance to the target", fontsize=11)
+    save(fig, paths["norm"])
+
+    written = [paths[kind] for kind in FIGURE_KINDS_3D]
+    html = write_trajectory_html(
+        world,
+        runs,
+        params,
+        target,
+        out / f"{prefix}-trajectory.html",
+        title=f"{title}: paths coloured by mode",
+    )
+    if html is not None:
+        written.append(html)
+    return written

@@ -1,4 +1,4 @@
-# expect: sensing.type
+# expect: sensing.range
 robot:
   radius: 0.2
   start: [-10.0, 0.0]
@@ -9,5 +9,5 @@ controller:
   safety_margin: 0.1
 sensing:
   type: lidar
-  range: 1.5
+  range: 0.5
   resolution_deg: 0.5

@@ -1,10 +1,9 @@
 # expect: controller.type
-dimension: 3
 robot:
   radius: 0.2
-  start: [-10.0, 0.0, 0.0]
+  start: [-10.0, 0.0]
 obstacles:
-  - sphere: {center: [-5.0, 0.0, 0.0], radius: 1.5}
+  - disk: {center: [-5.0, 0.0], radius: 1.5}
 controller:
   type: hybrid_convex_3d
   safety_margin: 0.1

@@ -1,0 +1,186 @@
+"""Regenerate the figures of a thesis chapter from the shipped scenarios.
+
+``hybridnav reproduce chapter3 --out DIR`` (or ``chapter5``) runs every scenario of the
+chapter and writes its figures under ``DIR/<scenario>/``, plus ``DIR/index.json`` that
+says which thesis figure each file stands for and how every run ended.  A 3D scenario
+(chapter 5) writes its 3D figures and, with plotly, an interactive HTML view; it has no
+animation.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hybridnav.runner import ScenarioResult, run_scenario
+from hybridnav.scenario import Scenario, load_scenario
+
+
+@dataclass(frozen=True)
+class FigureJob:
+    """One thesis figure (or group of figures) and the shipped scenario behind it."""
+
+    figure: str
+    """The thesis's figure numbers, e.g. ``"3.8, 3.9"``."""
+    scenario: str
+    """Name of the shipped scenario."""
+    what: str
+    """What the figure shows, in a few words."""
+    snapshots: bool = False
+    """Also write Fig. 3.4-like scan snapshots (LiDAR scenarios)."""
+
+
+CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
+    "chapter3": (
+        FigureJob(
+            "3.2, 3.3",
+            "fig3-6-map",
+            "regions, flow and jump sets around an obstacle (the -regions.png), "
+            "and the Fig. 3.6 world from the exact map",
+        ),
+        FigureJob(
+            "3.4, 3.6",
+            "fig3-6",
+            "the Fig. 3.6 run from a noiseless LiDAR, with scan snapshots like Fig. 3.4",
+            snapshots=True,
+        ),
+        FigureJob("3.7", "fig3-7", "14 starts of a point robot, map-based"),
+        FigureJob("3.7 (LiDAR)", "fig3-7-lidar", "the same 14 starts from a LiDAR"),
+        FigureJob(
+            "3.8, 3.9",
+            "fig3-8",
+            "the Fig. 3.6 world from a LiDAR with σ = 50 mm range noise; the "
+            "-distance.png is Fig. 3.9",
+            snapshots=True,
+        ),
+    ),
+    "chapter5": (
+        FigureJob(
+            "5.3",
+            "fig5-3",
+            "one convex polytope in 3D: the path in move-to-target and obstacle-avoidance "
+            "mode, the hit point h and the plane P(h, a) of the avoidance",
+        ),
+        FigureJob(
+            "5.4, 5.5",
+            "fig5-4",
+            "8 starts around a polytope and an ellipsoid; the -distance.png is Fig. 5.5 "
+            "(the centre stays at least ra from the obstacles)",
+        ),
+        FigureJob(
+            "5.6, 5.7",
+            "fig5-6",
+            "a point robot from 8 starts among two spheres with the sphere-world law; "
+            "the -distance.png is Fig. 5.7 left, the -norm.png Fig. 5.7 right (‖x‖ never "
+            "increases)",
+        ),
+    ),
+}
+"""The figures each chapter's ``reproduce`` writes."""
+
+
+def _sensor_of(scenario: Scenario, result: ScenarioResult) -> tuple[Any, Any] | None:
+    """The LiDAR and the scan perception of a LiDAR scenario (for snapshots and frames)."""
+    if scenario.sensing.type != "lidar" or not result.runs:
+        return None
+    from hybridnav.perception.scan2d import ScanPerception
+    from hybridnav.sensors.lidar2d import Lidar2D
+
+    sens = scenario.sensing
+    assert sens.range is not None
+    lidar = Lidar2D(
+        range=sens.range,
+        resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
+        noise_std=sens.noise_std,
+    )
+    from hybridnav.runner import smoothing_beams
+
+    p = result.runs[0].params
+    return lidar, ScanPerception(p.r, p.rs, p.gamma, smoothing_beams=smoothing_beams(sens))
+
+
+def reproduce(
+    chapter: str,
+    out_dir: Path,
+    *,
+    animate: bool = False,
+    only: Sequence[str] | None = None,
+    log: Callable[[str], None] = print,
+) -> dict[str, Any]:
+    """Run a chapter's scenarios and write their figures; returns the index written.
+
+    ``only`` restricts to the jobs whose scenario names are listed; ``animate`` also
+    writes an MP4 (or a GIF when imageio-ffmpeg is missing) of every scenario.
+    """
+    from hybridnav.viz import write_run_figures
+    from hybridnav.viz.animation import animate_run
+    from hybridnav.viz.snapshot import write_snapshots
+    from hybridnav.viz.trajectory3d import norm_rise
+
+    jobs = CHAPTERS[chapter]
+    if only:
+        jobs = tuple(j for j in jobs if j.scenario in set(only))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    index: dict[str, Any] = {"chapter": chapter, "figures": []}
+    for job in jobs:
+        scenario = load_scenario(job.scenario)
+        log(f"Fig. {job.figure}: running {job.scenario} ({len(scenario.starts)} starts)")
+        result = run_scenario(scenario)
+        folder = out_dir / job.scenario
+        files = [str(p) for p in write_run_figures(scenario, result, folder)]
+        sensor = _sensor_of(scenario, result)
+        if job.snapshots and sensor is not None:
+            lidar, perception = sensor
+            files += [
+                str(p) for p in write_snapshots(scenario, result.runs[0], lidar, perception, folder)
+            ]
+        if animate and scenario.dimension != 2:
+            log(f"  no animation for {job.scenario}: animations draw 2D worlds only")
+        elif animate:
+            suffix = ".mp4" if _has_ffmpeg() else ".gif"
+            lidar, perception = sensor if sensor is not None else (None, None)
+            path = animate_run(
+                scenario,
+                result,
+                folder / f"{scenario.name}{suffix}",
+                lidar=lidar,
+                perception=perception,
+            )
+            files.append(str(path))
+        for f in files:
+            log(f"  wrote {f}")
+        index["figures"].append(
+            {
+                "figure": job.figure,
+                "scenario": job.scenario,
+                "what": job.what,
+                "files": files,
+                "all_reached": result.all_reached,
+                "any_collision": result.any_collision,
+                "runs": [
+                    {
+                        "start": list(r.start),
+                        "status": r.status,
+                        "jumps": r.jumps,
+                        "min_clearance": r.min_clearance,
+                    }
+                    for r in result.runs
+                ],
+            }
+        )
+        if scenario.dimension == 3:
+            # how far ‖x‖ ever climbs above its earlier minimum (0: never increases)
+            index["figures"][-1]["norm_rise"] = max(norm_rise(r) for r in result.runs)
+    (out_dir / "index.json").write_text(json.dumps(index, indent=2) + "\n", encoding="utf-8")
+    return index
+
+
+def _has_ffmpeg() -> bool:
+    try:
+        import imageio_ffmpeg  # noqa: F401
+    except ImportError:
+        return False
+    return True
