@@ -30,7 +30,7 @@ from collections.abc import Callable
 import numpy as np
 
 from hybridnav.campaign.worlds3d import random_convex_world_3d
-from hybridnav.control.convex3d import HybridConvex3D, params_for_start
+from hybridnav.control.convex3d import HybridConvex3D, State3D, params_for_start
 from hybridnav.geometry import Box3D, Sphere, Workspace3D
 from hybridnav.perception.map3d import MapPerception3D
 from hybridnav.perception.scan3d import ScanPerception3D, SimulatedScanPerception3D
@@ -40,7 +40,7 @@ from hybridnav.world import World
 R, RS, GAMMA = 0.15, 0.1, 0.4
 
 
-def band_points(world, n: int, seed: int) -> list[np.ndarray]:  # type: ignore[no-untyped-def]
+def band_points(world: World, n: int, seed: int) -> list[np.ndarray]:
     """n positions in the γ-band of some obstacle (ra ≤ d ≤ ra + γ)."""
     rng = np.random.default_rng(seed)
     per = MapPerception3D(world)
@@ -82,7 +82,7 @@ def main() -> None:
         workspace="box",
     )
     points = band_points(world, 16, 4)
-    start = points[0]
+    start = points[0].tolist()
     params = params_for_start(world, R, RS, {"gamma": GAMMA}, start)
     ctrl = HybridConvex3D(params)
     q = ctrl.initial_state(start)
@@ -101,7 +101,7 @@ def main() -> None:
     # the worst case for the perception: every beam returns (a 3 m room, Rs = 4 m)
     room = World((Sphere((0.8, 0.0, 0.0), 0.15),), Workspace3D(Box3D((-1.5,) * 3, (1.5,) * 3)))
     x_room = [np.array((0.2, 0.1 * i, 0.05 * i)) for i in range(-3, 4)]
-    p_room = params_for_start(room, 0.05, 0.05, {"gamma": 0.1}, x_room[0])
+    p_room = params_for_start(room, 0.05, 0.05, {"gamma": 0.1}, x_room[0].tolist())
     c_room = HybridConvex3D(p_room)
     lidar = Lidar3D(4.0, 1.0, 180.0 / 63.0)
     sim = SimulatedScanPerception3D(
@@ -112,7 +112,7 @@ def main() -> None:
         lidar,
         sim,
         c_room,
-        c_room.initial_state(x_room[0]),
+        c_room.initial_state(x_room[0].tolist()),
         MapPerception3D(room),
         x_room,
         args.reps,
@@ -120,11 +120,11 @@ def main() -> None:
     )
 
 
-def row(  # type: ignore[no-untyped-def]
+def row(
     lidar: Lidar3D,
     sim: SimulatedScanPerception3D,
     ctrl: HybridConvex3D,
-    q,
+    q: State3D,
     map_per: MapPerception3D,
     points: list[np.ndarray],
     reps: int,

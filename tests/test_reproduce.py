@@ -16,6 +16,9 @@ def test_chapter5_names_the_thesis_figures() -> None:
         ("5.3", "fig5-3"),
         ("5.4, 5.5", "fig5-4"),
         ("5.6, 5.7", "fig5-6"),
+        ("5.3 (range sensor)", "fig5-3-lidar"),
+        ("5.4 (range sensor)", "fig5-4-lidar"),
+        ("5.6 (range sensor)", "fig5-6-lidar"),
     ]
     for j in jobs:
         assert load_scenario(j.scenario).dimension == 3

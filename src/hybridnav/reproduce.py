@@ -77,6 +77,9 @@ CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
             "the -distance.png is Fig. 5.7 left, the -norm.png Fig. 5.7 right (‖x‖ never "
             "increases)",
         ),
+        FigureJob("5.3 (range sensor)", "fig5-3-lidar", "Fig. 5.3 sensed with Rs = 1 m"),
+        FigureJob("5.4 (range sensor)", "fig5-4-lidar", "Fig. 5.4 sensed with Rs = 1 m"),
+        FigureJob("5.6 (range sensor)", "fig5-6-lidar", "Fig. 5.6 sensed with Rs = 1 m"),
     ),
 }
 """The figures each chapter's ``reproduce`` writes."""

@@ -31,6 +31,7 @@ import numpy as np
 from numba import njit, types
 from numpy.typing import ArrayLike, NDArray
 
+from hybridnav._numba import fast_entry
 from hybridnav.perception.base import Observation3D
 from hybridnav.sensors.lidar3d import PointCloud
 
@@ -155,7 +156,10 @@ def _cluster_core(
     # (cyclically: the azimuth turn is full) and up its column, the next beam that is
     # not dropped (NaN or a negative range: skipped) is joined when it is a return too
     # and its point lies within the gap; a beam without a return (+inf) ends the walk
-    # unjoined.  Forward walks from every return cover every neighbouring pair once.
+    # unjoined.  The two diagonal neighbours on the next ring are joined the same way
+    # (without walking past dropped beams), so a sliver of an obstacle one beam wide
+    # along a diagonal stays whole.  Forward steps from every return cover every
+    # neighbouring pair once.
     # (Written out here, not called: that costs ~3x.)
     gap2 = gap * gap
     for m in range(nv):
@@ -182,6 +186,13 @@ def _cluster_core(
             if rj <= rmax and _chord2(ranges, dirs, i, j) <= gap2:
                 _union(parent, i, j)
             break
+        if e + 1 < n_el:  # the two diagonal neighbours on the next ring (not walked)
+            up = base + n_az
+            for b in (a + 1 if a + 1 < n_az else 0, a - 1 if a > 0 else n_az - 1):
+                j = up + b
+                rj = ranges[j]
+                if rj >= 0.0 and rj <= rmax and _chord2(ranges, dirs, i, j) <= gap2:
+                    _union(parent, i, j)
     return istar, dmin, nv
 
 
@@ -295,18 +306,9 @@ def _observe_kernel(
     return (d, k, px, py, pz, ncl, seg_d)
 
 
-def _entry(fn: object) -> object:
-    """The compiled CPython wrapper of a one-signature kernel (skips argument typing),
-    as in :mod:`hybridnav.perception.scan2d`; the dispatcher if numba's internals differ."""
-    try:
-        (sig,) = fn.signatures  # type: ignore[attr-defined]
-        ep = fn.overloads[sig].entry_point  # type: ignore[attr-defined]
-    except (AttributeError, KeyError, TypeError, ValueError):
-        return fn
-    return ep if callable(ep) else fn
-
-
-_observe = _entry(_observe_kernel)
+_observe = fast_entry(_observe_kernel)
+"""The observe kernel without the dispatcher: its arrays are a PointCloud's, always
+C-contiguous read-only float64 (PointCloud stores them so)."""
 
 
 # -- the grid ------------------------------------------------------------------------------
@@ -377,8 +379,11 @@ class ScanPerception3D:
     - ``seg_d`` = min over ∂O_c, the points of i*'s cluster (5.31), of d(λ, Ls(x, 0));
       inf without returns.  ``seg_d < ra`` is Algorithm 5's ∂O_c ∩ int D_ra(Ls(x, 0)) ≠ ∅.
       ∂O_c is a subset of O_k, so ``seg_d`` ≥ d(Ls(x, 0), O_k): the scan never lands
-      where the map would not; it may miss a landing when the part of O_k that meets the
-      capsule D_ra(Ls(x, 0)) is hidden from x or beyond Rs (see the tests).
+      where the map would not.  It may miss a landing (or exit early) where the part of
+      O_k inside the capsule D_ra(Ls(x, 0)) is hidden from x or beyond Rs, or shallower
+      than the beam spacing there; in the last case the robot follows a straight path
+      that enters D_ra by at most that spacing before it lands — it eats into rs,
+      which must exceed it (4° grid: ≤ 0.011 m seen over 1000 generated runs).
     - ``n_closest`` = the number of distinct minimisers: the beams within
       ``tie_tolerance`` of d, in groups — a minimiser farther than ``cluster_gap`` from
       the first point of every earlier group starts a new one (at most
@@ -394,19 +399,21 @@ class ScanPerception3D:
 
     **Clustering (5.31).**  Two returns are neighbours when their beams are adjacent on
     the azimuth × elevation grid — the next beam of the same ring (cyclically) or of the
-    same column — skipping dropped beams (NaN: real drivers drop beams, and the returns
-    on either side are still compared by the distance of their points); a beam that saw
-    nothing (+inf) is no neighbour.  Neighbouring returns whose points are at most
-    ``cluster_gap`` apart are joined, and the clusters are the connected components
-    (union-find: O(N), one pass, not an O(N²) search).  A return of a different obstacle
-    is never joined (below); one obstacle is split only where its consecutive points are
-    farther apart than the gap, on a grazing view (spacing ≈ ρΔ/cos α at range ρ,
-    incidence α) or where dropouts or another obstacle's silhouette cut it.  The set of
-    directions in which one convex obstacle is detected is geodesically convex (it is
-    the cone of the convex set O_i ∩ B_Rs(x), minus occlusion), so its beams form one
-    grid patch and the two grid directions connect it.  Near Π the incidence is
-    normal, so i*'s cluster always keeps Π's neighbourhood; a grazing far part of O_k
-    cut off from it is missing from ∂O_c and can only make ``seg_d`` too large.
+    same column, skipping dropped beams (NaN: real drivers drop beams, and the returns
+    on either side are still compared by the distance of their points), or a diagonal
+    neighbour on the next ring; a beam that saw nothing (+inf) is no neighbour.
+    Neighbouring returns whose points are at most ``cluster_gap`` apart are joined, and
+    the clusters are the connected components (union-find: O(N), one pass, not an
+    O(N²) search).  A return of a different obstacle is never joined (below).  The set
+    of directions in which one convex obstacle is detected is geodesically convex (the
+    cone of the convex set O_i ∩ B_Rs(x), minus occlusion), so its beams form one grid
+    patch, which the grid adjacency connects except where the patch is thinner than a
+    beam, or where consecutive points are farther apart than the gap: on a grazing view
+    (spacing ≈ ρΔ/cos α at range ρ, incidence α), across long runs of dropouts, or
+    where another obstacle's silhouette cuts the patch.  Near Π the incidence is normal,
+    so i*'s cluster always keeps Π's neighbourhood (in the tests, every return of O_k
+    nearer than 1.2·d); a piece of O_k cut off from it (seen: single grazing beams at
+    the silhouette) is missing from ∂O_c and can only make ``seg_d`` too large.
 
     **Default gap 2(ra + γ).**  r̄s ≤ r̄/2 − r (5.2) and γ < r̄s − rs (§5.3) give
     ra + γ = r + rs + γ < r̄/2, i.e. 2(ra + γ) < r̄ ≤ d(O_i, O_j) for every pair
@@ -490,7 +497,7 @@ class ScanPerception3D:
         One compiled call (see the class docstring for what each field means).
         """
         xv = np.asarray(x, dtype=np.float64)
-        d, k, px, py, pz, ncl, seg_d = _observe(  # type: ignore[operator]
+        d, k, px, py, pz, ncl, seg_d = _observe(
             cloud.ranges,
             cloud.directions,
             self._n_azimuth(cloud),
