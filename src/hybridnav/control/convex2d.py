@@ -25,6 +25,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hybridnav.control.common import (
+    MAX_CONSECUTIVE_JUMPS,
+    check_separation,
+    default_gamma,
+    default_safety_margin,
+    derived_quantities,
+    finite_positive,
+)
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import SolverConfig
 from hybridnav.perception.base import Observation, Perception2D
@@ -32,9 +40,6 @@ from hybridnav.world import World, obstacle_label
 
 TIE_TOLERANCE = 1e-9
 """|xᵀs| ≤ TIE_TOLERANCE·‖x‖‖s‖ counts as xᵀs = 0 in M(x) (3.23) (SPEC §1)."""
-
-MAX_CONSECUTIVE_JUMPS = 8
-"""Jumps in a row without flowing before a run ends as ``zeno``."""
 
 REGIONS = ("outside", "back", "front", "side_1", "side_-1")
 """Names returned by :meth:`HybridConvex2D.region`: outside the γ-band, R_b, R_f, R_1, R_−1."""
@@ -334,16 +339,6 @@ def solver_config(params: Convex2DParams, t_max: float, dt: float) -> SolverConf
 # -- parameters from the world: the thesis's rules ----------------------------------------
 
 
-def _finite_positive(key: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(key, f"must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0.0:
-        raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
-    return v
-
-
 CONTROLLER_KEYS = frozenset(
     {
         "safety_margin",
@@ -374,13 +369,7 @@ def check_world(world: World, radius: float) -> None:
         raise ParameterError(
             "workspace", "a bounded workspace must be convex for hybrid_convex_2d (SPEC §1)"
         )
-    i, j, dist = world.closest_pair()
-    if dist <= 2.0 * radius:
-        raise ParameterError(
-            "obstacles",
-            f"Assumption 3.1 fails: d({obstacle_label(i)}, {obstacle_label(j)}) = {dist:.6g}"
-            f" is not greater than 2r = {2.0 * radius:.6g}",
-        )
+    check_separation(world, radius, "Assumption 3.1")
     d0 = world.target_clearance
     if d0 <= radius:
         raise ParameterError(
@@ -388,40 +377,6 @@ def check_world(world: World, radius: float) -> None:
             f"the target must be farther than r = {radius:.6g} from every obstacle, "
             f"d(0, O_W) = {d0:.6g}",
         )
-
-
-@dataclass(frozen=True)
-class DerivedQuantities:
-    """What the thesis derives from the world for chapter 3: r̄, r̄s (3.1), ranges."""
-
-    r_bar: float
-    rs_bar: float
-    target_clearance: float
-    closest_pair: tuple[int, int, float]
-
-
-def derived_quantities(world: World, radius: float) -> DerivedQuantities:
-    """r̄ (Assumption 3.1) and r̄s (3.1) for a robot of the given radius."""
-    return DerivedQuantities(
-        r_bar=world.r_bar,
-        rs_bar=world.rs_bar(radius),
-        target_clearance=world.target_clearance,
-        closest_pair=world.closest_pair(),
-    )
-
-
-def default_safety_margin(rs_bar: float) -> float:
-    """rs when the file gives none: 0.1, or a fifth of r̄s when that is smaller."""
-    return min(0.1, 0.2 * rs_bar)
-
-
-def default_gamma(rs_bar: float, rs: float, ra: float) -> float:
-    """γ when the file gives none: half of its admissible range (0, r̄s − rs).
-
-    Capped at max(2·ra, 0.5) so that a lone obstacle far from the target does not get a
-    band of many metres.
-    """
-    return min(0.5 * (rs_bar - rs), max(2.0 * ra, 0.5))
 
 
 def params_for_start(
@@ -452,7 +407,7 @@ def params_for_start(
     rs = (
         default_safety_margin(rs_bar)
         if safety_margin is None
-        else _finite_positive("safety_margin", safety_margin)
+        else finite_positive("safety_margin", safety_margin)
     )
     if not rs < rs_bar:
         raise ParameterError(
@@ -463,7 +418,7 @@ def params_for_start(
     ra = radius + rs
     hi = rs_bar - rs
     if "gamma" in overrides:
-        gamma = _finite_positive("gamma", overrides["gamma"])
+        gamma = finite_positive("gamma", overrides["gamma"])
     else:
         gamma = default_gamma(rs_bar, rs, ra)
     if not gamma < hi:
@@ -471,14 +426,14 @@ def params_for_start(
             "gamma", f"γ = {gamma:.6g} must lie in (0, r̄s − rs) = (0, {hi:.6g}) (§3.3.2)"
         )
     gamma_s = (
-        _finite_positive("gamma_s", overrides["gamma_s"])
+        finite_positive("gamma_s", overrides["gamma_s"])
         if "gamma_s" in overrides
         else 0.5 * gamma
     )
     if not gamma_s < gamma:
         raise ParameterError("gamma_s", f"γs = {gamma_s:.6g} must lie in (0, γ = {gamma:.6g})")
     gamma_a = (
-        _finite_positive("gamma_a", overrides["gamma_a"])
+        finite_positive("gamma_a", overrides["gamma_a"])
         if "gamma_a" in overrides
         else 0.5 * gamma_s
     )
@@ -486,7 +441,7 @@ def params_for_start(
         raise ParameterError(
             "gamma_a", f"γa = {gamma_a:.6g} must lie in (0, γs = {gamma_s:.6g})"
         )
-    kappa = _finite_positive("kappa", overrides["kappa"]) if "kappa" in overrides else 0.2
+    kappa = finite_positive("kappa", overrides["kappa"]) if "kappa" in overrides else 0.2
 
     x0 = (float(start[0]), float(start[1]))
     if "s" in overrides:
@@ -522,7 +477,7 @@ def params_for_start(
         raise ParameterError("online_gammas", f"must be true or false, got {online!r}")
     p_frac = 0.5
     if "p" in overrides:
-        p_frac = _finite_positive("p", overrides["p"])
+        p_frac = finite_positive("p", overrides["p"])
         if not p_frac < 1.0:
             raise ParameterError("p", f"γa = p·γs needs p ∈ (0, 1), got {p_frac!r}")
 

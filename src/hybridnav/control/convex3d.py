@@ -48,6 +48,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hybridnav.control.common import (
+    MAX_CONSECUTIVE_JUMPS,
+    check_separation,
+    default_gamma,
+    default_safety_margin,
+    derived_quantities,
+    finite_positive,
+)
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Sphere
 from hybridnav.hybrid.solver import SolverConfig
@@ -71,8 +79,6 @@ SECOND_AXIS: Vec3 = (1.0, 0.0, 0.0)
 LANDING_MARGIN_REL = 1e-6
 """Default landing margin τ = LANDING_MARGIN_REL·(ra + γ) (SPEC §0)."""
 
-MAX_CONSECUTIVE_JUMPS = 8
-"""Jumps in a row without flowing before a run ends as ``zeno``."""
 
 DEFAULT_KAPPA = 0.5
 """κs = κr = 0.5: the gains of the thesis's sphere-world simulation (Fig. 5.6)."""
@@ -515,16 +521,6 @@ CONTROLLER_KEYS = frozenset(
 """The scenario keys of ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d``."""
 
 
-def _finite_positive(key: str, value: Any) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(key, f"must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0.0:
-        raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
-    return v
-
-
 def check_world(world: World, radius: float, family_name: str = "hybrid_convex_3d") -> None:
     """A 3D world, Assumption 5.1 and d(0, O_W) > r; raises ParameterError naming the rule.
 
@@ -536,13 +532,7 @@ def check_world(world: World, radius: float, family_name: str = "hybrid_convex_3
             "dimension", f"{family_name} (chapter 5) needs a 3D world, got {world.dimension}D"
         )
     if world.obstacles or world.workspace is not None:
-        i, j, dist = world.closest_pair()
-        if dist <= 2.0 * radius:
-            raise ParameterError(
-                "obstacles",
-                f"Assumption 5.1 fails: d({obstacle_label(i)}, {obstacle_label(j)}) = "
-                f"{dist:.6g} is not greater than 2r = {2.0 * radius:.6g} (5.1)",
-            )
+        check_separation(world, radius, "Assumption 5.1")
     d0 = world.target_clearance
     if not d0 > radius:
         raise ParameterError(
@@ -565,36 +555,6 @@ def check_sphere_world(world: World) -> None:
                 f"{obstacle_label(i)} is a {type(o).__name__}, not a sphere; "
                 "hybrid_sphere_3d (§5.5) needs a sphere world (use hybrid_convex_3d)",
             )
-
-
-@dataclass(frozen=True)
-class DerivedQuantities:
-    """What the thesis derives from the world for chapter 5: r̄ (5.1), r̄s (5.2)."""
-
-    r_bar: float
-    rs_bar: float
-    target_clearance: float
-    closest_pair: tuple[int, int, float]
-
-
-def derived_quantities(world: World, radius: float) -> DerivedQuantities:
-    """r̄ (Assumption 5.1) and r̄s (5.2) for a robot of the given radius."""
-    return DerivedQuantities(
-        r_bar=world.r_bar,
-        rs_bar=world.rs_bar(radius),
-        target_clearance=world.target_clearance,
-        closest_pair=world.closest_pair(),
-    )
-
-
-def default_safety_margin(rs_bar: float) -> float:
-    """rs when the file gives none: 0.1, or a fifth of r̄s when that is smaller."""
-    return min(0.1, 0.2 * rs_bar)
-
-
-def default_gamma(rs_bar: float, rs: float, ra: float) -> float:
-    """γ when the file gives none: half of (0, r̄s − rs), capped at max(2·ra, 0.5)."""
-    return min(0.5 * (rs_bar - rs), max(2.0 * ra, 0.5))
 
 
 def epsilon_bar(gamma_s: float) -> float:
@@ -662,7 +622,7 @@ def _params(
     rs = (
         default_safety_margin(rs_bar)
         if safety_margin is None
-        else _finite_positive("safety_margin", safety_margin)
+        else finite_positive("safety_margin", safety_margin)
     )
     if not rs < rs_bar:
         raise ParameterError(
@@ -673,7 +633,7 @@ def _params(
     ra = radius + rs
     hi = rs_bar - rs
     gamma = (
-        _finite_positive("gamma", overrides["gamma"])
+        finite_positive("gamma", overrides["gamma"])
         if "gamma" in overrides
         else default_gamma(rs_bar, rs, ra)
     )
@@ -682,14 +642,14 @@ def _params(
             "gamma", f"γ = {gamma:.6g} must lie in (0, r̄s − rs) = (0, {hi:.6g}) (§5.3)"
         )
     gamma_s = (
-        _finite_positive("gamma_s", overrides["gamma_s"]) if "gamma_s" in overrides else 0.5 * gamma
+        finite_positive("gamma_s", overrides["gamma_s"]) if "gamma_s" in overrides else 0.5 * gamma
     )
     if not gamma_s < gamma:
         raise ParameterError(
             "gamma_s", f"γs = {gamma_s:.6g} must lie in (0, γ = {gamma:.6g}) (5.12)"
         )
     gamma_a = (
-        _finite_positive("gamma_a", overrides["gamma_a"])
+        finite_positive("gamma_a", overrides["gamma_a"])
         if "gamma_a" in overrides
         else 0.5 * gamma_s
     )
@@ -698,12 +658,12 @@ def _params(
             "gamma_a", f"γa = {gamma_a:.6g} must lie in (0, γs = {gamma_s:.6g}) (5.8)"
         )
     kappa_s = (
-        _finite_positive("kappa_s", overrides["kappa_s"])
+        finite_positive("kappa_s", overrides["kappa_s"])
         if "kappa_s" in overrides
         else DEFAULT_KAPPA
     )
     kappa_r = (
-        _finite_positive("kappa_r", overrides["kappa_r"])
+        finite_positive("kappa_r", overrides["kappa_r"])
         if "kappa_r" in overrides
         else DEFAULT_KAPPA
     )
@@ -733,7 +693,7 @@ def _params(
         e_bar = epsilon_bar(gamma_s)
         why = "(γs/2, SPEC §3; the robot settles on the level (γa + γs)/2 of P(h, a))"
     if "epsilon" in overrides:
-        epsilon = _finite_positive("epsilon", overrides["epsilon"])
+        epsilon = finite_positive("epsilon", overrides["epsilon"])
         if epsilon > e_bar:
             raise ParameterError(
                 "epsilon",

@@ -27,7 +27,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Generic, Literal, Protocol, TypeVar
+from typing import Any, Generic, Literal, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -126,6 +126,29 @@ class Solution(Generic[Q]):
     neither_events: int
     """Samples at which the state was in neither the flow set nor the jump set."""
     wall_time_s: float
+
+
+def _arc(
+    t: list[float],
+    j: list[int],
+    x: list[Vec],
+    u: list[Vec],
+    m: list[int],
+    q: list[Any],
+    clearance: list[float],
+    jumps: list[JumpEvent],
+) -> HybridArc:
+    """The recorded rows as a :class:`HybridArc`."""
+    return HybridArc(
+        t=np.asarray(t, dtype=float),
+        j=np.asarray(j, dtype=np.int64),
+        x=np.asarray(x, dtype=float),
+        u=np.asarray(u, dtype=float),
+        m=np.asarray(m, dtype=np.int64),
+        q=tuple(q),
+        clearance=np.asarray(clearance, dtype=float),
+        jumps=tuple(jumps),
+    )
 
 
 def _rk4(system: HybridSystem[Q], x: Vec, q: Q, h: float, k1: Vec) -> Vec:
@@ -248,16 +271,7 @@ def simulate(
             progress(t)
             next_report = t + 0.01 * cfg.t_max
 
-    arc = HybridArc(
-        t=np.asarray(ts, dtype=float),
-        j=np.asarray(js, dtype=np.int64),
-        x=np.asarray(xs, dtype=float),
-        u=np.asarray(us, dtype=float),
-        m=np.asarray(ms, dtype=np.int64),
-        q=tuple(qs),
-        clearance=np.asarray(cs, dtype=float),
-        jumps=tuple(jumps),
-    )
+    arc = _arc(ts, js, xs, us, ms, qs, cs, jumps)
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
 
 
@@ -357,14 +371,5 @@ def simulate_sampled(
         status = stop
     elif status != "zeno":
         status = "timeout"
-    arc = HybridArc(
-        t=np.asarray(rows_t, dtype=float),
-        j=np.asarray(rows_j, dtype=np.int64),
-        x=np.asarray(rows_x, dtype=float),
-        u=np.asarray(rows_u, dtype=float),
-        m=np.asarray(rows_m, dtype=np.int64),
-        q=tuple(rows_q),
-        clearance=np.asarray(rows_c, dtype=float),
-        jumps=tuple(jumps),
-    )
+    arc = _arc(rows_t, rows_j, rows_x, rows_u, rows_m, rows_q, rows_c, jumps)
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0)

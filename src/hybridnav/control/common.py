@@ -1,0 +1,75 @@
+"""Parameter rules the thesis's controllers share (chapters 3 and 5).
+
+r̄ and r̄s are defined the same way in (3.1) and (5.2), the separation assumptions 3.1
+and 5.1 read alike, and the defaults hybridnav derives from them are the same; the
+controllers' own modules add what is specific to each chapter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from hybridnav.errors import ParameterError
+from hybridnav.world import World, obstacle_label
+
+MAX_CONSECUTIVE_JUMPS = 8
+"""Jumps in a row without flowing before a run ends as ``zeno``."""
+
+
+def finite_positive(key: str, value: Any) -> float:
+    """``value`` as a finite float > 0, or a ParameterError naming ``key``."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(key, f"must be a number, got {value!r}") from None
+    if not math.isfinite(v) or v <= 0.0:
+        raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
+    return v
+
+
+def check_separation(world: World, radius: float, rule: str) -> None:
+    """Every pair of obstacles (O_0 included) more than 2r apart — Assumption 3.1 or 5.1
+    (``rule`` names it in the message)."""
+    i, j, dist = world.closest_pair()
+    if dist <= 2.0 * radius:
+        raise ParameterError(
+            "obstacles",
+            f"{rule} fails: d({obstacle_label(i)}, {obstacle_label(j)}) = {dist:.6g}"
+            f" is not greater than 2r = {2.0 * radius:.6g}",
+        )
+
+
+@dataclass(frozen=True)
+class DerivedQuantities:
+    """What the thesis derives from the world: r̄ and r̄s ((3.1), (5.2))."""
+
+    r_bar: float
+    rs_bar: float
+    target_clearance: float
+    closest_pair: tuple[int, int, float]
+
+
+def derived_quantities(world: World, radius: float) -> DerivedQuantities:
+    """r̄ (Assumptions 3.1, 5.1) and r̄s ((3.1), (5.2)) for a robot of the given radius."""
+    return DerivedQuantities(
+        r_bar=world.r_bar,
+        rs_bar=world.rs_bar(radius),
+        target_clearance=world.target_clearance,
+        closest_pair=world.closest_pair(),
+    )
+
+
+def default_safety_margin(rs_bar: float) -> float:
+    """rs when the file gives none: 0.1, or a fifth of r̄s when that is smaller."""
+    return min(0.1, 0.2 * rs_bar)
+
+
+def default_gamma(rs_bar: float, rs: float, ra: float) -> float:
+    """γ when the file gives none: half of its admissible range (0, r̄s − rs).
+
+    Capped at max(2·ra, 0.5) so that a lone obstacle far from the target does not get a
+    band of many metres.
+    """
+    return min(0.5 * (rs_bar - rs), max(2.0 * ra, 0.5))
