@@ -8,6 +8,7 @@ controllers' own modules add what is specific to each chapter.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -27,6 +28,30 @@ def finite_positive(key: str, value: Any) -> float:
     if not math.isfinite(v) or v <= 0.0:
         raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
     return v
+
+
+DEFAULT_MAX_JUMPS = 10_000
+"""A run with more jumps than this ends with status ``zeno``."""
+
+
+def jump_settings(overrides: Mapping[str, Any]) -> tuple[float | None, int]:
+    """The ``dwell_time`` (τ ≥ 0, Remark 3.2; None: one integration step) and
+    ``max_jumps`` (an integer ≥ 1) keys, checked."""
+    dwell: float | None = None
+    if overrides.get("dwell_time") is not None:
+        try:
+            dwell = float(overrides["dwell_time"])
+        except (TypeError, ValueError):
+            raise ParameterError("dwell_time", "must be a number ≥ 0") from None
+        if not math.isfinite(dwell) or dwell < 0.0:
+            raise ParameterError("dwell_time", f"must be a finite number ≥ 0, got {dwell!r}")
+    max_jumps = DEFAULT_MAX_JUMPS
+    if "max_jumps" in overrides:
+        mj = overrides["max_jumps"]
+        if isinstance(mj, bool) or not isinstance(mj, int) or mj < 1:
+            raise ParameterError("max_jumps", f"must be an integer ≥ 1, got {mj!r}")
+        max_jumps = mj
+    return dwell, max_jumps
 
 
 def check_separation(world: World, radius: float, rule: str) -> None:

@@ -55,6 +55,7 @@ from hybridnav.control.common import (
     default_safety_margin,
     derived_quantities,
     finite_positive,
+    jump_settings,
 )
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Sphere
@@ -667,20 +668,7 @@ def _params(
         if "kappa_r" in overrides
         else DEFAULT_KAPPA
     )
-    dwell: float | None = None
-    if "dwell_time" in overrides and overrides["dwell_time"] is not None:
-        try:
-            dwell = float(overrides["dwell_time"])
-        except (TypeError, ValueError):
-            raise ParameterError("dwell_time", "must be a number ≥ 0") from None
-        if not math.isfinite(dwell) or dwell < 0.0:
-            raise ParameterError("dwell_time", f"must be a finite number ≥ 0, got {dwell!r}")
-    max_jumps = 10_000
-    if "max_jumps" in overrides:
-        mj = overrides["max_jumps"]
-        if isinstance(mj, bool) or not isinstance(mj, int) or mj < 1:
-            raise ParameterError("max_jumps", f"must be an integer ≥ 1, got {mj!r}")
-        max_jumps = mj
+    dwell, max_jumps = jump_settings(overrides)
 
     check_start(world, ra, x0)
     if family_name == "hybrid_sphere_3d":

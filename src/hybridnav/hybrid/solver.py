@@ -128,27 +128,43 @@ class Solution(Generic[Q]):
     wall_time_s: float
 
 
-def _arc(
-    t: list[float],
-    j: list[int],
-    x: list[Vec],
-    u: list[Vec],
-    m: list[int],
-    q: list[Any],
-    clearance: list[float],
-    jumps: list[JumpEvent],
-) -> HybridArc:
-    """The recorded rows as a :class:`HybridArc`."""
-    return HybridArc(
-        t=np.asarray(t, dtype=float),
-        j=np.asarray(j, dtype=np.int64),
-        x=np.asarray(x, dtype=float),
-        u=np.asarray(u, dtype=float),
-        m=np.asarray(m, dtype=np.int64),
-        q=tuple(q),
-        clearance=np.asarray(clearance, dtype=float),
-        jumps=tuple(jumps),
-    )
+class _Rows:
+    """The rows of a hybrid arc as they are recorded, then the :class:`HybridArc`."""
+
+    def __init__(self) -> None:
+        self.t: list[float] = []
+        self.j: list[int] = []
+        self.x: list[Vec] = []
+        self.u: list[Vec] = []
+        self.m: list[int] = []
+        self.q: list[Any] = []
+        self.c: list[float] = []
+        self.jumps: list[JumpEvent] = []
+
+    def add(self, t: float, j: int, x: Vec, u: Vec, m: int, q: Any, clearance: float) -> None:
+        self.t.append(t)
+        self.j.append(j)
+        self.x.append(x.copy())
+        self.u.append(u.copy())
+        self.m.append(m)
+        self.q.append(q)
+        self.c.append(clearance)
+
+    def jump(self, t: float, j: int, x: Vec, q_before: Any, q_after: Any) -> None:
+        """A jump from the last recorded row."""
+        self.jumps.append(JumpEvent(len(self.t) - 1, t, j, x.copy(), q_before, q_after))
+
+    def arc(self) -> HybridArc:
+        return HybridArc(
+            t=np.asarray(self.t, dtype=float),
+            j=np.asarray(self.j, dtype=np.int64),
+            x=np.asarray(self.x, dtype=float),
+            u=np.asarray(self.u, dtype=float),
+            m=np.asarray(self.m, dtype=np.int64),
+            q=tuple(self.q),
+            clearance=np.asarray(self.c, dtype=float),
+            jumps=tuple(self.jumps),
+        )
 
 
 def _rk4(system: HybridSystem[Q], x: Vec, q: Q, h: float, k1: Vec) -> Vec:
@@ -179,14 +195,7 @@ def simulate(
     q = q0
     t = 0.0
     j = 0
-    ts: list[float] = []
-    js: list[int] = []
-    xs: list[Vec] = []
-    us: list[Vec] = []
-    ms: list[int] = []
-    qs: list[Q] = []
-    cs: list[float] = []
-    jumps: list[JumpEvent] = []
+    rows = _Rows()
     last_jump_t = -math.inf
     consecutive = 0
     neither = 0
@@ -198,13 +207,7 @@ def simulate(
     clearance, stop = monitor(x)
 
     def record() -> None:
-        ts.append(t)
-        js.append(j)
-        xs.append(x.copy())
-        us.append(f.copy())
-        ms.append(system.mode(q))
-        qs.append(q)
-        cs.append(clearance)
+        rows.add(t, j, x, f, system.mode(q), q, clearance)
 
     record()
     while True:
@@ -226,14 +229,14 @@ def simulate(
                 allowed = not in_flow
             if allowed:
                 q_after = system.jump_map(x, q)
-                jumps.append(JumpEvent(len(ts) - 1, t, j, x.copy(), q, q_after))
+                rows.jump(t, j, x, q, q_after)
                 q = q_after
                 j += 1
                 consecutive += 1
                 last_jump_t = t
                 f = system.flow_map(x, q)
                 record()
-                if consecutive > cfg.max_consecutive_jumps or len(jumps) > cfg.max_jumps:
+                if consecutive > cfg.max_consecutive_jumps or len(rows.jumps) > cfg.max_jumps:
                     status = "zeno"
                     break
                 continue
@@ -271,7 +274,7 @@ def simulate(
             progress(t)
             next_report = t + 0.01 * cfg.t_max
 
-    arc = _arc(ts, js, xs, us, ms, qs, cs, jumps)
+    arc = rows.arc()
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
 
 
@@ -294,14 +297,7 @@ def simulate_sampled(
     q = q0
     t = 0.0
     j = 0
-    rows_t: list[float] = []
-    rows_j: list[int] = []
-    rows_x: list[Vec] = []
-    rows_u: list[Vec] = []
-    rows_m: list[int] = []
-    rows_q: list[Q] = []
-    rows_c: list[float] = []
-    jumps: list[JumpEvent] = []
+    rows = _Rows()
     last_jump_t = -math.inf
     neither = 0
     steps = 0
@@ -312,13 +308,7 @@ def simulate_sampled(
     clearance, stop = monitor(x)
 
     def record() -> None:
-        rows_t.append(t)
-        rows_j.append(j)
-        rows_x.append(x.copy())
-        rows_u.append(u.copy())
-        rows_m.append(system.mode(q))
-        rows_q.append(q)
-        rows_c.append(clearance)
+        rows.add(t, j, x, u, system.mode(q), q, clearance)
 
     record()
     while stop is None and t < cfg.t_max:
@@ -334,14 +324,14 @@ def simulate_sampled(
             if not allowed:
                 break
             q_after = system.jump_map(x, q)
-            jumps.append(JumpEvent(len(rows_t) - 1, t, j, x.copy(), q, q_after))
+            rows.jump(t, j, x, q, q_after)
             q = q_after
             j += 1
             consecutive += 1
             last_jump_t = t
             u = system.control(x, q)
             record()
-            if consecutive > cfg.max_consecutive_jumps or len(jumps) > cfg.max_jumps:
+            if consecutive > cfg.max_consecutive_jumps or len(rows.jumps) > cfg.max_jumps:
                 zeno = True
                 break
         if zeno:
@@ -371,5 +361,5 @@ def simulate_sampled(
         status = stop
     elif status != "zeno":
         status = "timeout"
-    arc = _arc(rows_t, rows_j, rows_x, rows_u, rows_m, rows_q, rows_c, jumps)
+    arc = rows.arc()
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
