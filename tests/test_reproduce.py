@@ -60,3 +60,56 @@ def test_reproduce_chapter5_fig5_3(tmp_path: Path) -> None:
     # a 3D scenario has no animation: said, not failed
     assert any("no animation for fig5-3" in line for line in lines)
     assert any(line.startswith("Fig. 5.3: running fig5-3") for line in lines)
+
+
+# -- chapter 4 --------------------------------------------------------------------------------
+
+CHAPTER4 = ["fig4-16-map", "fig4-7-map", "fig4-8-map", "fig4-18-map", "u-trap"]
+
+
+def test_chapter4_names_the_thesis_figures() -> None:
+    from hybridnav.reproduce_ch4 import EXTRA_FIGURES
+
+    jobs = CHAPTERS["chapter4"]
+    assert [(j.figure, j.scenario) for j in jobs] == [
+        ("4.5, 4.16, 4.17", "fig4-16-map"),
+        ("4.7", "fig4-7-map"),
+        ("4.8, 4.11", "fig4-8-map"),
+        ("4.18", "fig4-18-map"),
+        ("U-trap", "u-trap"),
+    ]
+    assert [j.extras for j in jobs] == [
+        ("reshaping",),
+        ("virtual_ring",),
+        (),
+        (),
+        ("apf_comparison",),
+    ]
+    for j in jobs:
+        assert set(j.extras) <= set(EXTRA_FIGURES)
+        sc = load_scenario(j.scenario)
+        assert sc.controller_type == "hybrid_nonconvex_2d" and sc.sensing.type == "map"
+    # the other chapters keep their jobs and no extras
+    assert all(not j.extras for c in ("chapter3", "chapter5") for j in CHAPTERS[c])
+
+
+def test_reproduce_chapter4_fig4_7(tmp_path: Path) -> None:
+    lines: list[str] = []
+    index = reproduce("chapter4", tmp_path, only=["fig4-7-map"], log=lines.append)
+    on_disk = json.loads((tmp_path / "index.json").read_text(encoding="utf-8"))
+    assert on_disk == json.loads(json.dumps(index))
+    (fig,) = on_disk["figures"]
+    assert fig["figure"] == "4.7" and fig["all_reached"] and not fig["any_collision"]
+    names = [Path(f).name for f in fig["files"]]
+    assert names == [
+        "fig4-7-map-trajectory.png",
+        "fig4-7-map-distance.png",
+        "fig4-7-map-norm.png",
+        "fig4-7-map-regions.png",
+        "fig4-7-map-virtual-ring.png",
+    ]
+    for f in fig["files"]:
+        assert Path(f).stat().st_size > 10_000, f
+    # the ring wedges between the fused obstacles at several places
+    assert fig["extras"]["virtual_ring"]["ring_positions_with_several_contacts"] >= 3
+    assert any(line.startswith("Fig. 4.7: running fig4-7-map") for line in lines)

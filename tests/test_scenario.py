@@ -380,7 +380,6 @@ RULES: list[tuple[str, Any, str, str]] = [
     ("workspace", {"box": {"min": [-8, -5], "max": [5, 5]}}, "robot.start", "outside"),
     ("workspace", {"sphere": {"center": [0, 0], "radius": 30}}, "workspace.sphere", "2D"),
     ("controller.type", "potential", "controller.type", "unknown controller type"),
-    ("controller.type", "apf", "controller.type", "not available yet"),
     ("controller.type", ..., "controller.type", "missing"),
     ("controller.alpha", 0.3, "controller.alpha", "unknown key"),
     ("controller.gamma", "0.3", "controller.gamma", "must be a number"),

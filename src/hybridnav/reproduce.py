@@ -1,10 +1,14 @@
 """Regenerate the figures of a thesis chapter from the shipped scenarios.
 
-``hybridnav reproduce chapter3 --out DIR`` (or ``chapter5``) runs every scenario of the
-chapter and writes its figures under ``DIR/<scenario>/``, plus ``DIR/index.json`` that
-says which thesis figure each file stands for and how every run ended.  A 3D scenario
-(chapter 5) writes its 3D figures and, with plotly, an interactive HTML view; it has no
-animation.
+``hybridnav reproduce chapter3 --out DIR`` (or ``chapter4``, ``chapter5``) runs every
+scenario of the chapter and writes its figures under ``DIR/<scenario>/``, plus
+``DIR/index.json`` that says which thesis figure each file stands for and how every run
+ended.  A 3D scenario (chapter 5) writes its 3D figures and, with plotly, an interactive
+HTML view; it has no animation.  Chapter 4 adds figures that are not runs (the
+reshaping of Fig. 4.5, the virtual ring of Fig. 4.7, a potential field in a U-shaped
+trap), see :mod:`hybridnav.reproduce_ch4`.  ``comparison`` draws the thesis's
+comparisons with the baselines (Figs. 1.1, 1.3, 1.5, 3.10, 3.11), see
+:mod:`hybridnav.reproduce_comparison`.
 """
 
 from __future__ import annotations
@@ -31,6 +35,17 @@ class FigureJob:
     """What the figure shows, in a few words."""
     snapshots: bool = False
     """Also write Fig. 3.4-like scan snapshots (LiDAR scenarios)."""
+    extras: tuple[str, ...] = ()
+    """Further figures of the job's scenario, by name in
+    :data:`hybridnav.reproduce_ch4.EXTRA_FIGURES` (e.g. ``"reshaping"``, Fig. 4.5)."""
+    compare: tuple[str, ...] = ()
+    """Further shipped scenarios run for the same figure (chapter ``comparison``)."""
+    writer: str | None = None
+    """A comparison figure of :data:`hybridnav.reproduce_comparison.WRITERS` drawn from
+    the runs of ``scenario`` and ``compare``, instead of the standard figures."""
+    grid: int = 0
+    """n > 0: also run every compared controller from an n×n grid of starts (an outcome
+    map, the failure set of Fig. 1.3)."""
 
 
 CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
@@ -57,6 +72,37 @@ CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
             snapshots=True,
         ),
     ),
+    "chapter4": (
+        FigureJob(
+            "4.5, 4.16, 4.17",
+            "fig4-16-map",
+            "3 non-convex obstacles, the robot from (-16, 4) with its hit points h1, h2, …; "
+            "the -distance.png is Fig. 4.17 (distance from the true obstacles), the "
+            "-reshaping.png Fig. 4.5 (O_W, M(O_W, α) and the convex hulls)",
+            extras=("reshaping",),
+        ),
+        FigureJob(
+            "4.7",
+            "fig4-7-map",
+            "three obstacles closer than 2α fused into one modified obstacle; the "
+            "-virtual-ring.png is Fig. 4.7 (a ring of radius α rolled on them traces ∂O^M)",
+            extras=("virtual_ring",),
+        ),
+        FigureJob(
+            "4.8, 4.11",
+            "fig4-8-map",
+            "the -regions.png: landing, always-exit and directional exit regions (Fig. 4.8) "
+            "and the flow and jump sets of m = 0, 1, −1 (Fig. 4.11) around a U",
+        ),
+        FigureJob("4.18", "fig4-18-map", "10 starts of a point robot among 8 non-convex obstacles"),
+        FigureJob(
+            "U-trap",
+            "u-trap",
+            "a U-shaped trap: the -apf-comparison.png shows a potential field stalling in it "
+            "and the hybrid controller reaching the target from the same starts",
+            extras=("apf_comparison",),
+        ),
+    ),
     "chapter5": (
         FigureJob(
             "5.3",
@@ -80,6 +126,42 @@ CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
         FigureJob("5.3 (range sensor)", "fig5-3-lidar", "Fig. 5.3 sensed with Rs = 1 m"),
         FigureJob("5.4 (range sensor)", "fig5-4-lidar", "Fig. 5.4 sensed with Rs = 1 m"),
         FigureJob("5.6 (range sensor)", "fig5-6-lidar", "Fig. 5.6 sensed with Rs = 1 m"),
+    ),
+    "comparison": (
+        FigureJob(
+            "1.1",
+            "fig1-1-apf",
+            "a potential field reaching the target from one start and stalling in a "
+            "U-shaped trap from another; the hybrid controller (dashed) arrives from both",
+            compare=("fig1-1-hybrid",),
+            writer="potential_field",
+        ),
+        FigureJob(
+            "1.3",
+            "fig1-3-nf",
+            "a navigation function in a sphere world: κ = 10 stalls only at the saddle "
+            "behind O_1 (from its axis), κ = 3 at spurious minima; the hybrid controller "
+            "arrives; bottom row: the outcome from a grid of starts (the failure set)",
+            compare=("fig1-3-nf-small-kappa", "fig1-3-hybrid"),
+            writer="navigation_function",
+            grid=17,
+        ),
+        FigureJob(
+            "1.5 (right), 3.10",
+            "fig3-10-sh",
+            "separating hyperplanes from a LiDAR stalling at long flat obstacles, the hybrid "
+            "controller from the same LiDAR and starts arriving, and ‖x(t)‖ of both",
+            compare=("fig3-10-hybrid",),
+            writer="hyperplane",
+        ),
+        FigureJob(
+            "1.5 (left), 3.11",
+            "fig3-11-sh",
+            "separating hyperplanes and the hybrid controller among disks, where both "
+            "arrive: the hyperplanes' ‖x‖ decreases, the hybrid's may grow round an obstacle",
+            compare=("fig3-11-hybrid",),
+            writer="hyperplane",
+        ),
     ),
 }
 """The figures each chapter's ``reproduce`` writes."""
@@ -129,6 +211,11 @@ def reproduce(
     out_dir.mkdir(parents=True, exist_ok=True)
     index: dict[str, Any] = {"chapter": chapter, "figures": []}
     for job in jobs:
+        if job.writer is not None:
+            from hybridnav.reproduce_comparison import comparison_job
+
+            index["figures"].append(comparison_job(job, out_dir / job.scenario, log))
+            continue
         scenario = load_scenario(job.scenario)
         log(f"Fig. {job.figure}: running {job.scenario} ({len(scenario.starts)} starts)")
         result = run_scenario(scenario)
@@ -153,6 +240,14 @@ def reproduce(
                 perception=perception,
             )
             files.append(str(path))
+        extra_info: dict[str, Any] = {}
+        if job.extras:
+            from hybridnav.reproduce_ch4 import EXTRA_FIGURES
+
+            for kind in job.extras:
+                paths, info = EXTRA_FIGURES[kind](scenario, result, folder)
+                files += [str(p) for p in paths]
+                extra_info[kind] = info
         for f in files:
             log(f"  wrote {f}")
         index["figures"].append(
@@ -174,6 +269,8 @@ def reproduce(
                 ],
             }
         )
+        if extra_info:
+            index["figures"][-1]["extras"] = extra_info
         if scenario.dimension == 3:
             # how far ‖x‖ ever climbs above its earlier minimum (0: never increases)
             index["figures"][-1]["norm_rise"] = max(norm_rise(r) for r in result.runs)

@@ -14,7 +14,12 @@ from hybridnav.closed_loop import ClosedLoop
 from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, solver_config
 from hybridnav.control.registry import ControllerFamily, family
 from hybridnav.hybrid.arc import HybridArc
-from hybridnav.hybrid.solver import SolverConfig, simulate
+from hybridnav.hybrid.solver import (
+    DEFAULT_STALL_DISTANCE,
+    DEFAULT_STALL_WINDOW,
+    SolverConfig,
+    simulate,
+)
 from hybridnav.metrics import final_distance, min_clearance
 from hybridnav.perception.base import Perception
 from hybridnav.perception.map2d import MapPerception
@@ -116,6 +121,8 @@ def run_start(
     progress: Callable[[float], None] | None = None,
     controller: Any = None,
     config: SolverConfig | None = None,
+    stall_window: float | None = DEFAULT_STALL_WINDOW,
+    stall_distance: float = DEFAULT_STALL_DISTANCE,
 ) -> RunResult:
     """Simulate the closed loop from one start (target frame).
 
@@ -124,6 +131,11 @@ def run_start(
     another family.  ``offset`` is the user-frame target: it is added back to the
     reported start.  The true geometry of ``world`` decides clearance and collision,
     whatever the perception.
+
+    A run that stays within ``stall_distance`` of one point for ``stall_window`` seconds
+    farther than max(goal_tolerance, 2·stall_distance) from the target ends ``stalled``
+    (SPEC §5; :class:`~hybridnav.hybrid.solver.StallDetector`); ``stall_window=None``
+    turns the test off.  These override the stall settings of ``config``.
     """
     wall0 = time.perf_counter()
     ctrl = controller if controller is not None else HybridConvex2D(params)
@@ -147,14 +159,14 @@ def run_start(
         return c, None
 
     x0 = np.asarray(start, dtype=float)
-    sol = simulate(
-        system,
-        x0,
-        ctrl.initial_state(),
-        config if config is not None else solver_config(params, t_max, dt),
-        monitor,
-        progress,
+    cfg = config if config is not None else solver_config(params, t_max, dt)
+    cfg = replace(
+        cfg,
+        stall_window=stall_window,
+        stall_distance=stall_distance,
+        stall_radius=max(goal_tolerance, 2.0 * stall_distance),
     )
+    sol = simulate(system, x0, ctrl.initial_state(), cfg, monitor, progress)
     arc = sol.arc
     off = np.zeros_like(x0) if offset is None else np.asarray(offset, dtype=float)
     return RunResult(
@@ -187,12 +199,17 @@ def run_family_start(
     offset: Sequence[float] | None = None,
     progress: Callable[[float], None] | None = None,
     control_rate: float | None = None,
+    stall_window: float | None = DEFAULT_STALL_WINDOW,
+    stall_distance: float = DEFAULT_STALL_DISTANCE,
 ) -> RunResult:
     """:func:`run_start` for any controller family of :mod:`hybridnav.control.registry`.
 
-    ``control_rate`` (Hz) selects the sampled-data time model.
+    ``control_rate`` (Hz) selects the sampled-data time model; ``stall_window`` and
+    ``stall_distance`` set the ``stalled`` test (:func:`run_start`).
     """
     config = fam.solver_config(params, t_max, dt)
+    if perception is None and fam.map_perception is not None:
+        perception = fam.map_perception(world, params)
     if control_rate is not None:
         config = replace(config, control_period=1.0 / control_rate)
     return run_start(
@@ -208,6 +225,8 @@ def run_family_start(
         progress=progress,
         controller=fam.make_controller(params),
         config=config,
+        stall_window=stall_window,
+        stall_distance=stall_distance,
     )
 
 
@@ -243,9 +262,13 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
             noise_std=sens.noise_std,
         )
         rng = np.random.default_rng([sens.seed, index])
-        scan_perception = ScanPerception(
-            params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams(sens)
-        )
+        fam = family(scenario.controller_type)
+        if fam.scan_perception is not None:
+            scan_perception = fam.scan_perception(params, smoothing_beams(sens))
+        else:
+            scan_perception = ScanPerception(
+                params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams(sens)
+            )
         return SimulatedScanPerception(scenario.world, lidar, scan_perception, rng)
     # -- 3D lidar (chapter 5, Algorithm 5): a point cloud per control update -------------
     if sens.type == "lidar" and scenario.dimension == 3:
@@ -318,6 +341,8 @@ def run_scenario(
                 progress=report,
                 perception=perception_for(scenario, params, i),
                 control_rate=sim.control_rate,
+                stall_window=sim.stall_window,
+                stall_distance=sim.stall_distance,
             )
         )
         if progress is not None:

@@ -265,11 +265,64 @@ class Convex3DKeys(_Model):
     max_jumps: Annotated[int, Field(ge=1)] | None = None
 
 
+class Nonconvex2DKeys(_Model):
+    """The keys ``type: hybrid_nonconvex_2d`` takes (chapter 4)."""
+
+    alpha: Positive | None = None
+    gamma: Positive | None = None
+    gamma_s: Positive | None = None
+    beta: Positive | None = None
+    kappa_s: Positive | None = None
+    kappa_r: Positive | None = None
+    epsilon: Positive | None = None
+    delta: Positive | None = None
+    direction: Literal[1, -1] | None = None
+    dwell_time: NonNegative | None = None
+    max_jumps: Annotated[int, Field(ge=1)] | None = None
+
+
+# -- the SPEC §4 baselines (control/baselines/families.py) ---------------------------------
+
+
+class APFKeys(_Model):
+    """The keys ``type: apf`` takes (Khatib's potential field, SPEC §4)."""
+
+    k_att: Positive | None = None
+    k_rep: Positive | None = None
+    rho0: Positive | None = None
+
+
+class NavigationFunctionKeys(_Model):
+    """The keys ``type: navigation_function`` takes (Koditschek–Rimon (1.1), SPEC §4)."""
+
+    kappa: Positive | None = None
+    gain: Positive | None = None
+    workspace_disk: DiskModel | None = None
+
+
+class SeparatingHyperplaneKeys(_Model):
+    """The keys ``type: separating_hyperplane`` takes (Arslan–Koditschek, SPEC §4)."""
+
+    gain: Positive | None = None
+    sensing_range: Positive | None = None
+
+
+POINT_KEYS = frozenset({"workspace_disk"})
+"""Controller keys holding a point of the world ({center, radius}): given in the user's
+frame, stored in ``Scenario.controller_params`` in the target frame, like the world."""
+
+# -- end baselines ---------------------------------------------------------------------------
+
+
 CONTROLLER_KEY_MODELS: Mapping[str, type[_Model]] = types.MappingProxyType(
     {
         "hybrid_convex_2d": Convex2DKeys,
+        "hybrid_nonconvex_2d": Nonconvex2DKeys,
         "hybrid_convex_3d": Convex3DKeys,
         "hybrid_sphere_3d": Convex3DKeys,
+        "apf": APFKeys,
+        "navigation_function": NavigationFunctionKeys,
+        "separating_hyperplane": SeparatingHyperplaneKeys,
     }
 )
 """The schema of the type-specific keys of each available controller."""
@@ -294,6 +347,8 @@ class SimulationModel(_Model):
     dt: Positive = 0.01
     control_rate: Positive | None = None
     goal_tolerance: Positive = 0.05
+    stall_window: Positive | None = 10.0
+    stall_distance: Positive = 0.01
 
 
 class ScenarioFile(_Model):
@@ -353,6 +408,10 @@ class SimulationSpec:
     dt: float = 0.01
     control_rate: float | None = None
     goal_tolerance: float = 0.05
+    stall_window: float | None = 10.0
+    """A run that stays within ``stall_distance`` of one point this long, away from the
+    target, ends ``stalled`` (SPEC §5); None: never."""
+    stall_distance: float = 0.01
 
 
 @dataclass(frozen=True)
@@ -757,7 +816,29 @@ def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
         if not any(c != 0.0 for c in s):
             raise chk.error(("controller", "s"), "must not be the zero vector: s ∈ R²∖{0} (3.23)")
         params["s"] = tuple(float(c) for c in s)
+    if "workspace_disk" in params:
+        disk = params["workspace_disk"]
+        if len(disk.center) != dim:
+            raise chk.error(
+                ("controller", "workspace_disk", "center"),
+                f"must have {dim} coordinates, got {len(disk.center)}",
+            )
+        params["workspace_disk"] = FrozenMapping(
+            {"center": tuple(float(c) for c in disk.center), "radius": float(disk.radius)}
+        )
     return params
+
+
+def _points_to_target_frame(
+    params: Mapping[str, Any], target: tuple[float, ...]
+) -> dict[str, Any]:
+    """The :data:`POINT_KEYS` of the controller moved by −target, like the world."""
+    out = dict(params)
+    for key in POINT_KEYS & set(out):
+        v = out[key]
+        center = tuple(a - b for a, b in zip(v["center"], target, strict=True))
+        out[key] = FrozenMapping({**v, "center": center})
+    return out
 
 
 def _robot(doc: ScenarioFile, chk: _Checker) -> tuple[tuple[float, ...], ...]:
@@ -844,7 +925,12 @@ def _simulation(doc: ScenarioFile, chk: _Checker) -> SimulationSpec:
             "(leave control_rate out, or null, for the continuous model)",
         )
     return SimulationSpec(
-        t_max=s.t_max, dt=s.dt, control_rate=s.control_rate, goal_tolerance=s.goal_tolerance
+        t_max=s.t_max,
+        dt=s.dt,
+        control_rate=s.control_rate,
+        goal_tolerance=s.goal_tolerance,
+        stall_window=s.stall_window,
+        stall_distance=s.stall_distance,
     )
 
 
@@ -995,12 +1081,16 @@ def _controller_check(
                 fam.sampled_data_check(p, world, centered, simulation.control_rate, max_speed)
             if fam.noise_check is not None:
                 fam.noise_check(p, sensing.noise_std)
-            if sensing.range is not None and not sensing.range > p.ra + p.gamma:
+            gamma = getattr(p, "gamma", None)  # the baselines have no γ-band
+            rg = sensing.range
+            if rg is not None and gamma is not None and not rg > p.ra + gamma:
                 raise chk.error(
                     ("sensing", "range"),
-                    f"the sensing radius Rs = {sensing.range:g} must exceed ra + γ = "
-                    f"{p.ra + p.gamma:.6g} so the γ-band of an obstacle is seen whole (§3.5)",
+                    f"the sensing radius Rs = {rg:g} must exceed ra + γ = "
+                    f"{p.ra + gamma:.6g} so the γ-band of an obstacle is seen whole (§3.5)",
                 )
+            if sensing.range is not None and fam.sensing_check is not None:
+                fam.sensing_check(p, sensing.range)
         except ParameterError as e:
             err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
             err.line = _line_of(chk.node, _key_loc(err.key))
@@ -1044,6 +1134,7 @@ def _scenario(
     # -- end 3D lidar ---------------------------------------------------------------------
     target = tuple(float(c) for c in doc.target) if doc.target is not None else (0.0,) * dim
     world = _world(doc, target, chk)
+    controller_params = _points_to_target_frame(controller_params, target)
     if doc.robot.start is not None:
         start_keys: list[tuple[str | int, ...]] = [("robot", "start")]
     else:

@@ -54,9 +54,10 @@ def run(world: World, controller: object, start: tuple[float, float], t_max: flo
 
 
 def stalled(res: RunResult, speed_tol: float = 1e-3, far: float = 0.5) -> bool:
-    """A stall read off the arc: speed ≈ 0 at the end while far from the target."""
+    """A stall: the run ends with status ``stalled``, and the arc agrees (speed ≈ 0 at the
+    end while far from the target)."""
     return (
-        res.status == "timeout"
+        res.status == "stalled"
         and float(np.linalg.norm(res.arc.u[-1])) < speed_tol
         and float(np.linalg.norm(res.arc.x[-1])) > far
     )

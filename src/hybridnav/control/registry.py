@@ -40,6 +40,15 @@ class ControllerFamily:
     noise_check: Callable[[Any, float], None] | None = None
     """(params, noise σ) -> None; raises ParameterError when the layers are not wider
     than the range noise (§3.6)."""
+    scan_perception: Callable[[Any, int], Any] | None = None
+    """(params, smoothing beams) -> the 2D scan perception the controller reads; None:
+    the chapter-3 :class:`~hybridnav.perception.scan2d.ScanPerception`."""
+    sensing_check: Callable[[Any, float], None] | None = None
+    """(params, sensing range Rs) -> None; raises ParameterError when Rs is too short for
+    the controller (beyond Rs > ra + γ, which every family needs)."""
+    map_perception: Callable[[Any, Any], Any] | None = None
+    """(world, params) -> the map-based perception the controller reads; None: the
+    world's exact map (chapter 4 reads the reshaped map M(O_W, α) instead)."""
 
     def overrides_for(
         self, given: Mapping[str, Any], sensing_type: str, noise_std: float = 0.0
@@ -93,10 +102,94 @@ def _sphere3d() -> ControllerFamily:
     )
 
 
+def _reshaped_map(world: Any, params: Any) -> Any:
+    from hybridnav.perception.reshaped2d import ReshapedMapPerception
+
+    return ReshapedMapPerception(params.reshaped)
+
+
+def _nonconvex2d() -> ControllerFamily:
+    from hybridnav.control import nonconvex2d
+
+    return ControllerFamily(
+        name="hybrid_nonconvex_2d",
+        dimension=2,
+        params_for_start=nonconvex2d.params_for_start,
+        check_report=nonconvex2d.check_report,
+        make_controller=nonconvex2d.HybridNonconvex2D,
+        solver_config=nonconvex2d.solver_config,
+        sampled_data_check=nonconvex2d.sampled_data_check,
+        noise_check=nonconvex2d.noise_check,
+        scan_perception=nonconvex2d.scan_perception,
+        sensing_check=nonconvex2d.sensing_check,
+        map_perception=_reshaped_map,
+    )
+
+
+# -- the SPEC §4 baselines (control/baselines/families.py) ---------------------------------
+
+
+def _apf() -> ControllerFamily:
+    from hybridnav.control.baselines import families as b
+
+    return ControllerFamily(
+        name="apf",
+        dimension=2,
+        params_for_start=b.apf_params_for_start,
+        check_report=b.apf_check_report,
+        make_controller=b.apf_controller,
+        solver_config=b.apf_solver_config,
+        sampled_data_check=b.apf_sampled_data_check,
+        scan_perception=b.scan_obstacles,
+        sensing_check=b.apf_sensing_check,
+        map_perception=b.map_obstacles,
+    )
+
+
+def _navigation_function() -> ControllerFamily:
+    from hybridnav.control.baselines import families as b
+
+    return ControllerFamily(
+        name="navigation_function",
+        dimension=2,
+        params_for_start=b.nf_params_for_start,
+        check_report=b.nf_check_report,
+        make_controller=b.nf_controller,
+        solver_config=b.nf_solver_config,
+        sampled_data_check=b.nf_sampled_data_check,
+        sensing_check=b.nf_sensing_check,
+        map_perception=b.no_observation,
+    )
+
+
+def _separating_hyperplane() -> ControllerFamily:
+    from hybridnav.control.baselines import families as b
+
+    return ControllerFamily(
+        name="separating_hyperplane",
+        dimension=2,
+        params_for_start=b.sh_params_for_start,
+        check_report=b.sh_check_report,
+        make_controller=b.sh_controller,
+        solver_config=b.sh_solver_config,
+        sampled_data_check=b.sh_sampled_data_check,
+        scan_perception=b.scan_obstacles,
+        sensing_check=b.sh_sensing_check,
+        map_perception=b.map_obstacles,
+    )
+
+
+# -- end baselines ---------------------------------------------------------------------------
+
+
 _FACTORIES: dict[str, Callable[[], ControllerFamily]] = {
     "hybrid_convex_2d": _convex2d,
+    "hybrid_nonconvex_2d": _nonconvex2d,
     "hybrid_convex_3d": _convex3d,
     "hybrid_sphere_3d": _sphere3d,
+    "apf": _apf,
+    "navigation_function": _navigation_function,
+    "separating_hyperplane": _separating_hyperplane,
 }
 
 FAMILY_NAMES = frozenset(_FACTORIES)

@@ -18,7 +18,10 @@ monitor watches every step.  Jumps happen only at ticks.
 
 Termination, like HyEQ's: ``reached``/``collision`` from the monitor, ``timeout`` at
 ``t_max``, ``zeno`` when more than ``max_consecutive_jumps`` jumps happen without flowing
-in between or more than ``max_jumps`` in all.
+in between or more than ``max_jumps`` in all, and ``stalled`` (SPEC §5: stuck at a
+non-target equilibrium) when ``stall_window`` is set and the state has stayed within
+``stall_distance`` of one point for ``stall_window`` seconds while farther than
+``stall_radius`` from the target (the origin) — see :class:`StallDetector`.
 """
 
 from __future__ import annotations
@@ -74,6 +77,12 @@ class SampledSystem(HybridSystem[Q], Protocol[Q]):
         ...
 
 
+DEFAULT_STALL_WINDOW = 10.0
+"""T_w (s): how long a standstill must last to end a run as ``stalled``."""
+DEFAULT_STALL_DISTANCE = 0.01
+"""δ (m): the robot stands still when it stays within δ of one point."""
+
+
 @dataclass(frozen=True)
 class SolverConfig:
     """Settings of the simulation (SPEC §5)."""
@@ -90,6 +99,12 @@ class SolverConfig:
     """Displacement within which the entry into the jump set is located."""
     control_period: float | None = None
     """T of the sampled-data model (1/control_rate); None: the continuous model."""
+    stall_window: float | None = None
+    """T_w of the stall test (:class:`StallDetector`); None: no stall test."""
+    stall_distance: float = DEFAULT_STALL_DISTANCE
+    """δ of the stall test: a run is stalled once x stays within δ of one point for T_w."""
+    stall_radius: float = 0.0
+    """The stall test applies only where ‖x‖ > stall_radius (the target is the origin)."""
 
     def __post_init__(self) -> None:
         if not (self.t_max > 0.0 and math.isfinite(self.t_max)):
@@ -110,6 +125,14 @@ class SolverConfig:
             self.control_period > 0.0 and math.isfinite(self.control_period)
         ):
             raise ValueError(f"control_period must be > 0, got {self.control_period!r}")
+        if self.stall_window is not None and not (
+            self.stall_window > 0.0 and math.isfinite(self.stall_window)
+        ):
+            raise ValueError(f"stall_window must be > 0 or None, got {self.stall_window!r}")
+        if not (self.stall_distance > 0.0 and math.isfinite(self.stall_distance)):
+            raise ValueError(f"stall_distance must be > 0, got {self.stall_distance!r}")
+        if not self.stall_radius >= 0.0:
+            raise ValueError(f"stall_radius must be ≥ 0, got {self.stall_radius!r}")
 
 
 Monitor = Callable[[Vec], tuple[float, str | None]]
@@ -167,6 +190,42 @@ class _Rows:
         )
 
 
+class StallDetector:
+    """The ``stalled`` status of SPEC §5: stuck at a non-target equilibrium.
+
+    Speed ≈ 0 far from the target, read off the path rather than off u (a sampled-data
+    robot can chatter round an equilibrium with a non-zero u at every tick): an anchor
+    point a is kept and moved to x whenever ‖x − a‖ > δ; the run is stalled when x has
+    stayed within δ of a for T_w seconds and ‖x‖ > stall_radius.  One comparison per
+    step.  A law converging at rate κ (‖x(t)‖ = ‖x(0)‖e^{−κt}) moves ‖x‖(1 − e^{−κT_w})
+    in a window, so it is never stalled where ‖x‖ > δ/(1 − e^{−κT_w}) (with the defaults
+    T_w = 10 s, δ = 0.01 m and κ = 0.2: ‖x‖ > 0.012 m, inside the goal tolerance); a
+    slower law needs a longer window or a smaller δ.
+    """
+
+    def __init__(self, window: float, distance: float, radius: float, t0: float, x0: Vec) -> None:
+        self.window = window
+        self.distance = distance
+        self.radius = radius
+        self._t = t0
+        self._a = np.array(x0, dtype=float)
+
+    def update(self, t: float, x: Vec) -> bool:
+        """Record x at time t; True once the run is stalled."""
+        d = x - self._a
+        if math.sqrt(float(d @ d)) > self.distance:
+            self._a = np.array(x, dtype=float)
+            self._t = t
+            return False
+        return t - self._t >= self.window and math.sqrt(float(x @ x)) > self.radius
+
+
+def _stall_detector(cfg: SolverConfig, x0: Vec) -> StallDetector | None:
+    if cfg.stall_window is None:
+        return None
+    return StallDetector(cfg.stall_window, cfg.stall_distance, cfg.stall_radius, 0.0, x0)
+
+
 def _rk4(system: HybridSystem[Q], x: Vec, q: Q, h: float, k1: Vec) -> Vec:
     k2 = system.flow_map(x + (0.5 * h) * k1, q)
     k3 = system.flow_map(x + (0.5 * h) * k2, q)
@@ -205,6 +264,7 @@ def simulate(
 
     f = system.flow_map(x, q)
     clearance, stop = monitor(x)
+    stall = _stall_detector(cfg, x)
 
     def record() -> None:
         rows.add(t, j, x, f, system.mode(q), q, clearance)
@@ -269,6 +329,8 @@ def simulate(
         consecutive = 0
         f = system.flow_map(x, q)
         clearance, stop = monitor(x)
+        if stop is None and stall is not None and stall.update(t, x):
+            stop = "stalled"
         record()
         if progress is not None and t >= next_report:
             progress(t)
@@ -306,6 +368,7 @@ def simulate_sampled(
     tick = 0
     u = system.control(x, q)
     clearance, stop = monitor(x)
+    stall = _stall_detector(cfg, x)
 
     def record() -> None:
         rows.add(t, j, x, u, system.mode(q), q, clearance)
@@ -353,6 +416,8 @@ def simulate_sampled(
             t += h
             steps += 1
             clearance, stop = monitor(x)
+            if stop is None and stall is not None and stall.update(t, x):
+                stop = "stalled"
             record()
         if progress is not None and t >= next_report:
             progress(t)

@@ -74,6 +74,20 @@ class ParamsLike(Protocol):
     def ra(self) -> float: ...
 
 
+class PathParamsLike(Protocol):
+    """What paths and distance plots read of any controller's parameters: r, ra and γ
+    (``Convex2DParams``, ``Nonconvex2DParams``, …)."""
+
+    @property
+    def r(self) -> float: ...
+
+    @property
+    def ra(self) -> float: ...
+
+    @property
+    def gamma(self) -> float: ...
+
+
 class RunLike(Protocol):
     """One run (``hybridnav.runner.RunResult``): its hybrid arc and its end status."""
 

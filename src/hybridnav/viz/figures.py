@@ -118,13 +118,27 @@ def write_run_figures(
 
     A 3D scenario (``scenario.dimension == 3``, or its world's) writes the figures of
     :func:`write_run_figures_3d` instead (``controller``, ``perception`` and
-    ``resolution`` are then unused).
+    ``resolution`` are then unused).  Runs of the chapter-4 controller (their params
+    are ``Nonconvex2DParams``) write the figures of
+    :func:`~hybridnav.viz.nonconvex.write_run_figures_nonconvex` — the modified
+    obstacles, numbered hit points, the regions of Fig. 4.8 and sets of Fig. 4.11
+    (``controller`` and ``perception`` are then unused).
     """
     runs = list(result.runs)
     if not runs:
         raise ValueError("write_run_figures: the result has no runs")
     if scenario_dimension(scenario) == 3:
         return write_run_figures_3d(scenario, result, out_dir)
+    from .nonconvex import is_nonconvex_params, write_run_figures_nonconvex
+
+    if is_nonconvex_params(runs[0].params):
+        # the chapter-4 map picks its resolution from the band width unless told
+        res = None if resolution == DEFAULT_RESOLUTION else resolution
+        return write_run_figures_nonconvex(scenario, result, out_dir, resolution=res)
+    if not hasattr(runs[0].params, "gamma"):  # a SPEC §4 baseline: no layers, no regions
+        from .comparison import write_baseline_figures
+
+        return write_baseline_figures(scenario, result, out_dir)
     world: WorldLike = scenario.world
     params = runs[0].params
     target = tuple(float(v) for v in scenario.target)

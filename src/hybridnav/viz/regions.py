@@ -438,8 +438,24 @@ def _decorate(
         _draw.outline_geometry(
             ax, ws.to_shapely(), off, colors=style.WORKSPACE_EDGE, linewidths=1.5, zorder=1.6
         )
-    t = off
-    if _inside(g, t):
+    draw_target(ax, g.extent, off)
+    ax.set_xlim(left, right)
+    ax.set_ylim(bottom, top)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def draw_target(
+    ax: Axes,
+    extent: tuple[float, float, float, float],
+    target: Sequence[float] | NDArray[np.float64],
+) -> None:
+    """The target as a red dot when it lies in ``extent`` (left, right, bottom, top),
+    else an arrow along the window's border pointing towards it, labelled."""
+    left, right, bottom, top = extent
+    t = np.asarray(target, dtype=np.float64)
+    if left <= t[0] <= right and bottom <= t[1] <= top:
         ax.plot(
             [t[0]],
             [t[1]],
@@ -488,8 +504,3 @@ def _decorate(
                 "alpha": 0.8,
             },
         )
-    ax.set_xlim(left, right)
-    ax.set_ylim(bottom, top)
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")

@@ -16,7 +16,7 @@ from matplotlib.lines import Line2D
 from matplotlib.transforms import blended_transform_factory
 
 from . import _draw, style
-from ._protocols import ParamsLike, RunLike
+from ._protocols import PathParamsLike, RunLike
 
 
 @dataclass
@@ -35,7 +35,7 @@ class SeriesArtists:
 def plot_distance(
     ax: Axes,
     runs: Sequence[RunLike | Any],
-    params: ParamsLike,
+    params: PathParamsLike,
     *,
     ymax: float | None = None,
     legend: str | None = "below",

@@ -18,7 +18,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, PathPatch
 
 from . import _draw, style
-from ._protocols import ParamsLike, RunLike, WorldLike
+from ._protocols import PathParamsLike, RunLike, WorldLike
 
 REACHED = "reached"
 
@@ -47,12 +47,14 @@ def plot_trajectories(
     ax: Axes,
     world: WorldLike,
     runs: Sequence[RunLike | Any],
-    params: ParamsLike,
+    params: PathParamsLike,
     target: Sequence[float] = (0.0, 0.0),
     *,
     label_obstacles: bool = True,
     legend: str | None = "auto",
     linewidth: float = 1.8,
+    layers: Sequence[str] = ("ra", "ra+gamma"),
+    extra_handles: Sequence[Any] = (),
 ) -> TrajectoryArtists:
     """Draw the world and the runs' paths in the user frame.
 
@@ -74,6 +76,13 @@ def plot_trajectories(
     legend:
         ``"auto"`` (below a wide plot, right of a tall one), ``"right"``, ``"below"``,
         ``"inside"`` or None for no legend.
+    layers:
+        Which outlines of the true obstacles to draw: ``"ra"`` (∂D_ra, also the
+        workspace's inner ∂) and ``"ra+gamma"`` (∂D_{ra+γ}); ``()`` when the caller
+        draws the layers of other sets (chapter 4 draws those of the modified
+        obstacles).
+    extra_handles:
+        Legend entries the caller adds (placed after the obstacle's).
     """
     off = _draw.as_offset(target)
     ra = float(params.ra)
@@ -98,7 +107,7 @@ def plot_trajectories(
         if edge is not None:
             edge.set_gid("workspace")
             out.workspace.append(edge)
-        if ra > 0:
+        if ra > 0 and "ra" in layers:
             inner = _draw.outline_geometry(
                 ax,
                 ws.inner(ra),
@@ -126,7 +135,7 @@ def plot_trajectories(
             patch.set_gid(f"obstacle-{i}")
             out.obstacles.append(patch)
         for key, rad in (("ra", ra), ("ra+gamma", ra + gamma)):
-            if rad <= 0:
+            if rad <= 0 or key not in layers:
                 continue
             lc = _draw.outline_geometry(
                 ax,
@@ -262,7 +271,9 @@ def plot_trajectories(
                     facecolor=style.OBSTACLE_FACE, edgecolor=style.OBSTACLE_EDGE, label="obstacle"
                 )
             )
-            handles += style.layer_legend_handles(("ra", "ra+gamma"))
+        handles += list(extra_handles)
+        if out.obstacles and layers:
+            handles += style.layer_legend_handles(tuple(layers))
         if out.robots:
             handles.append(
                 Patch(facecolor="white", edgecolor="black", label=f"robot (r = {r:g} m)")
@@ -283,7 +294,7 @@ def plot_trajectories(
 def trajectory_limits(
     world: WorldLike,
     runs: Sequence[RunLike | Any],
-    params: ParamsLike,
+    params: PathParamsLike,
     target: Sequence[float] = (0.0, 0.0),
     pad: float = 0.04,
 ) -> tuple[float, float, float, float]:

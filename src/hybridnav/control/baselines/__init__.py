@@ -3,10 +3,13 @@
 Each baseline has the interface of :class:`~hybridnav.control.convex2d.HybridConvex2D`
 (``initial_state``, ``mode``, ``flow``, ``in_flow_set``, ``in_jump_set``, ``jump``,
 ``step``) with one mode: the flow set is everything, the jump set is empty and the
-discrete state is the trivial :class:`BaselineState`.  They read the map through
-:class:`MapQueries`, a perception that answers with every obstacle's distance and
-closest point (the chapter-3 :class:`~hybridnav.perception.Observation` only has the
-nearest one).
+discrete state is the trivial :class:`BaselineState`.  They read the world through a
+perception that answers with every obstacle's distance and closest point
+(:mod:`hybridnav.perception.obstacles2d`: :class:`MapQueries` from the map, or
+:class:`~hybridnav.perception.obstacles2d.ScanObstacles` from a LiDAR scan); the
+chapter-3 :class:`~hybridnav.perception.Observation` only has the nearest one.  Their
+scenario families (parameter rules and defaults) are in
+:mod:`hybridnav.control.baselines.families`.
 
 - :class:`~hybridnav.control.baselines.apf.ArtificialPotentialField` (Khatib 1986)
 - :class:`~hybridnav.control.baselines.navigation_function.NavigationFunction`
@@ -19,15 +22,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.hybrid.solver import SolverConfig
-
-if TYPE_CHECKING:
-    from hybridnav.world import World
+from hybridnav.perception.obstacles2d import MapObstacles, ObstacleObservation
 
 __all__ = [
     "ArtificialPotentialField",
@@ -42,55 +43,11 @@ __all__ = [
 ]
 
 
-class MapObservation(NamedTuple):
-    """Every obstacle's distance and closest point at x, O_0 (a bounded workspace's
-    complement) last when there is one."""
+MapObservation = ObstacleObservation
+"""Every obstacle's distance and closest point at x (the perception's answer)."""
 
-    d: NDArray[np.float64]
-    """d(x, O_i) for each obstacle (then d(x, O_0) if the workspace is bounded)."""
-    px: NDArray[np.float64]
-    """First coordinates of Π(x, O_i)."""
-    py: NDArray[np.float64]
-    """Second coordinates of Π(x, O_i)."""
-
-
-class MapQueries:
-    """A perception from the exact map: :class:`MapObservation` at x (2D, target frame)."""
-
-    def __init__(self, world: World) -> None:
-        if world.dimension != 2:
-            raise ValueError("MapQueries is for 2D worlds")
-        self.world = world
-        self._scene = world.scene
-        self._n = int(self._scene.n_obstacles)
-        self._ws = world.workspace
-
-    @property
-    def size(self) -> int:
-        """Entries per observation: the obstacles, plus O_0 for a bounded workspace."""
-        return self._n + (1 if self._ws is not None else 0)
-
-    def observe(self, x: NDArray[np.float64]) -> MapObservation:
-        """Distances and closest points of every obstacle (and O_0) at x."""
-        x1 = float(x[0])
-        x2 = float(x[1])
-        m = self.size
-        d = np.empty(m)
-        px = np.empty(m)
-        py = np.empty(m)
-        if self._n:
-            d[: self._n] = self._scene.distances(x1, x2)
-            closest = self._scene.closest
-            for i in range(self._n):
-                cx, cy, _ = closest(i, x1, x2)
-                px[i] = cx
-                py[i] = cy
-        if self._ws is not None:
-            d[-1] = self._ws.distance((x1, x2))
-            c, _ = self._ws.closest_point((x1, x2))
-            px[-1] = c[0]
-            py[-1] = c[1]
-        return MapObservation(d, px, py)
+MapQueries = MapObstacles
+"""The exact-map perception of the baselines (every obstacle, then O_0)."""
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 φ = γ / (γ^κ + β)^{1/κ}, γ = ‖x‖², β = β0 ∏ β_i, β_i = ‖x − c_i‖² − (r_i + ra)²,
 β0 = r0² − ‖x − c0‖² for a bounded disk workspace B(c0, r0), else β0 = 1.
-u = −k ∇φ with the analytic gradient
+u = −k ∇φ (its norm optionally capped at ``max_speed``) with the analytic gradient
 
     ∇φ = (γ^κ + β)^{−1/κ − 1} (β ∇γ − (γ/κ) ∇β),  ∇γ = 2x,
     ∇β = Σ_i (∏_{j≠i} β_j) ∇β_i,  ∇β_i = 2(x − c_i),  ∇β0 = −2(x − c0).
@@ -39,9 +39,13 @@ class NavigationFunction(SingleModeController):
         world: World,
         ra: float = 0.0,
         workspace_disk: tuple[Sequence[float], float] | None = None,
+        max_speed: float = math.inf,
     ) -> None:
         self.kappa = finite_positive("kappa", kappa)
         self.gain = finite_positive("gain", gain)
+        if not float(max_speed) > 0.0:
+            raise ParameterError("max_speed", f"must be > 0 (or inf), got {max_speed!r}")
+        self.max_speed = float(max_speed)
         ra = float(ra)
         if not (ra >= 0.0 and math.isfinite(ra)):
             raise ParameterError("ra", f"must be a finite number ≥ 0, got {ra!r}")
@@ -148,6 +152,13 @@ class NavigationFunction(SingleModeController):
         )
 
     def flow(self, x: NDArray[np.float64], q: Any, obs: Any) -> tuple[float, float]:
-        """u = −k ∇φ(x) (the map is fixed at construction; ``obs`` is not needed)."""
+        """u = −k ∇φ(x), its norm capped at ``max_speed`` (the same direction, so the same
+        paths and equilibria); the map is fixed at construction, ``obs`` is not needed."""
         g1, g2 = self.gradient(x)
-        return (-self.gain * g1, -self.gain * g2)
+        u1 = -self.gain * g1
+        u2 = -self.gain * g2
+        n = math.hypot(u1, u2)
+        if n > self.max_speed:
+            u1 *= self.max_speed / n
+            u2 *= self.max_speed / n
+        return (u1, u2)

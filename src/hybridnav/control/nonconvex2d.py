@@ -1,0 +1,606 @@
+"""Chapter 4: hybrid feedback for 2D worlds with non-convex obstacles.
+
+The controller is the hybrid system (4.29) with state ξ = (x, h, m): x the robot's centre
+(target at the origin), h the hit point — where the robot last switched into obstacle
+avoidance — and m ∈ {−1, 0, 1} the mode (0 move-to-target, 1 clockwise and −1
+counter-clockwise around the nearest modified obstacle).
+
+The controller reasons about the modified obstacles O^M_W = M(O_W, α) (4.4), whose
+projection is unique within α of them (Lemma 4.1); the perception answers about the
+nearest connected modified obstacle O^M_k (O^M_0, the workspace's complement, included):
+d(x, O^M_k), Π(x, O^M_k) and d(Ls(x, 0), O^M_k).  Connected modified obstacles are at
+least 2α apart (Lemma 4.2) and the band N_γ(D_ra(O^M_k)) has width γ < α − ra, so the
+nearest obstacle decides every region (SPEC §2, "whose band").
+
+Every band test is extended below ϱ = 0 (SPEC §5), so a state that rounding pushes a hair
+inside D_ra(O^M) still belongs to a set.
+
+Keeping to the band while avoiding (SPEC §2, "flow drift"): v (4.11) is tangent to the
+level sets of d(·, O^M), so exact flows keep d constant; hybridnav integrates them with
+RK4 whose displacement per step is capped (:func:`solver_config`) — a fraction of γs and
+of γ − γs and at most 1 cm — and the landing is located by bisection, so the robot flows
+at d ≈ ra + γs, far from both ra and ra + γ.  The property tests measure the drift.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hybridnav.control.common import (
+    MAX_CONSECUTIVE_JUMPS,
+    finite_positive,
+    jump_settings,
+)
+from hybridnav.errors import ParameterError
+from hybridnav.geometry.reshaping import ReshapedWorld, reshape
+from hybridnav.hybrid.solver import SolverConfig
+from hybridnav.perception.base import Observation, Perception2D
+from hybridnav.world import World
+
+LANDING_MARGIN = 1e-6
+"""τ of SPEC §0, relative to ra: land when d(Ls(x, 0), O^M) < ra − τ, count the straight
+path as free (always-exit) when ≥ ra."""
+
+REGIONS = ("outside", "landing", "always_exit", "exit_1", "exit_-1")
+"""Names returned by :meth:`HybridNonconvex2D.region`: outside the γ-band, R_l, R_a, R_1,
+R_−1 (Fig. 4.8)."""
+
+
+@dataclass(frozen=True)
+class Nonconvex2DParams:
+    """Parameters of the chapter-4 controller, checked against the world.
+
+    r: robot radius; rs: safety margin; α: the reshaping radius (4.4), α > ra (Lemma 4.3);
+    γ ∈ (0, α − ra): the band N_γ(D_ra(O^M)); γs ∈ (0, γ): the landing layer (4.19);
+    κs, κr > 0: the gains of (4.10a); ε ∈ (0, ε_h]: the exit hysteresis (4.22)–(4.23);
+    δ ∈ (0, d(0, O^M) − ra): the ball B_δ(0) of (4.21); direction: the sign of m after
+    every switch into avoidance (+1 clockwise, −1 counter-clockwise; Remark 4.5).
+    """
+
+    r: float
+    rs: float
+    alpha: float
+    gamma: float
+    gamma_s: float
+    kappa_s: float
+    kappa_r: float
+    epsilon: float
+    delta: float
+    direction: int = 1
+    dwell_time: float | None = None
+    """τ between consecutive jumps; None: one integration step."""
+    max_jumps: int = 10_000
+    reshaped: ReshapedWorld | None = field(default=None, compare=False, repr=False)
+    """M(O_W, α) of the world these parameters were derived for (map-based perception)."""
+
+    @property
+    def ra(self) -> float:
+        """ra = r + rs: the radius the robot's centre keeps from every obstacle."""
+        return self.r + self.rs
+
+
+@dataclass(frozen=True)
+class NonconvexState:
+    """Discrete state (h, m) of (4.10): the hit point and the mode indicator."""
+
+    m: int = 0
+    hit_point: tuple[float, float] = (math.nan, math.nan)
+
+
+class HybridNonconvex2D:
+    """The hybrid controller (4.10) with sets (4.19)–(4.26) and jump map (4.27)–(4.28)."""
+
+    def __init__(self, params: Nonconvex2DParams) -> None:
+        self.params = params
+        p = params
+        self._ra = p.ra
+        self._land_seg = p.ra * (1.0 - LANDING_MARGIN)
+        self._band = p.ra + p.gamma
+        self._land = p.ra + p.gamma_s
+
+    # -- hybrid-system interface ---------------------------------------------------------
+
+    def initial_state(self, x0: Sequence[float] | None = None) -> NonconvexState:
+        """ξ(0, 0) = (x(0), x(0), 0): move-to-target, h = x(0) (Theorem 4.1)."""
+        if x0 is None:
+            return NonconvexState(0)
+        return NonconvexState(0, (float(x0[0]), float(x0[1])))
+
+    def mode(self, q: NonconvexState) -> int:
+        """The mode indicator m of a discrete state."""
+        return q.m
+
+    def flow(
+        self, x: NDArray[np.float64], q: NonconvexState, obs: Observation
+    ) -> tuple[float, float]:
+        """u(ξ) = −κs(1 − m²)x + κr m² v(x, m), (4.10a)."""
+        if q.m == 0:
+            k = self.params.kappa_s
+            return (-k * float(x[0]), -k * float(x[1]))
+        v1, v2 = self.rotational_vector(float(x[0]), float(x[1]), q.m, obs)
+        k = self.params.kappa_r
+        return (k * v1, k * v2)
+
+    def in_flow_set(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
+        """ξ ∈ F: F_0 (4.20) for m = 0, F_m (4.24) for m = ±1."""
+        if q.m == 0:
+            return self.flow_set_0(x, obs)
+        return self.flow_set_m(x, q, obs)
+
+    def in_jump_set(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
+        """ξ ∈ J: J_0 (4.19) for m = 0, J_m (4.21) for m = ±1."""
+        if q.m == 0:
+            return self.jump_set_0(x, obs)
+        return self.jump_set_m(x, q, obs)
+
+    def jump(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> NonconvexState:
+        """L(x, h, m): (4.27) from m = 0 (h ← x, m ← direction), (4.28) otherwise."""
+        if q.m == 0:
+            return NonconvexState(self.params.direction, (float(x[0]), float(x[1])))
+        return NonconvexState(0, q.hit_point)
+
+    def step(
+        self, x: NDArray[np.float64], q: NonconvexState, perception: Perception2D
+    ) -> tuple[tuple[float, float], NonconvexState]:
+        """One control update as a robot runs it: jump if ξ ∈ J, then u (Algorithm 3)."""
+        obs = perception.observe(x)
+        if self.in_jump_set(x, q, obs):
+            q = self.jump(x, q, obs)
+        return self.flow(x, q, obs), q
+
+    # -- the thesis's objects ------------------------------------------------------------
+
+    def rotational_vector(
+        self, x1: float, x2: float, m: int, obs: Observation
+    ) -> tuple[float, float]:
+        """v(x, m) = [[0, m], [−m, 0]] (x − Π(x, O^M))/‖x − Π(x, O^M)‖, (4.11)."""
+        n1 = x1 - obs.px
+        n2 = x2 - obs.py
+        nn = math.hypot(n1, n2)
+        if nn == 0.0 or not math.isfinite(nn):
+            return (0.0, 0.0)
+        return (m * n2 / nn, -m * n1 / nn)
+
+    def in_band(self, obs: Observation) -> bool:
+        """x ∈ N_γ(D_ra(O^M_k)), extended below ϱ = 0 (SPEC §5)."""
+        return obs.k >= 0 and obs.d <= self._band
+
+    @staticmethod
+    def _normal_terms(x1: float, x2: float, obs: Observation) -> tuple[float, float]:
+        """xᵀ(x − Π) and x × (x − Π): the cosine and sine parts of ψ(x, x − Π)."""
+        n1 = x1 - obs.px
+        n2 = x2 - obs.py
+        return (x1 * n1 + x2 * n2, x1 * n2 - x2 * n1)
+
+    def blocked(self, obs: Observation) -> bool:
+        """Ls(x, 0) meets int D_ra(O^M_k): d(Ls(x, 0), O^M_k) < ra − τ (SPEC §0)."""
+        return obs.seg_d < self._land_seg
+
+    def landing_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_l (4.13): in the band, xᵀ(x − Π) ≥ 0 and Ls(x, 0) meets int D_ra(O^M_k)."""
+        if not self.in_band(obs) or not self.blocked(obs):
+            return False
+        dot, _ = self._normal_terms(float(x[0]), float(x[1]), obs)
+        return dot >= 0.0
+
+    def exit_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_e (4.14): the band minus the landing region."""
+        return self.in_band(obs) and not self.landing_region(x, obs)
+
+    def always_exit_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_a (4.16): exit points whose straight path misses int D_ra(O^M_k) (≥ ra)."""
+        return self.in_band(obs) and obs.seg_d >= self._ra
+
+    def directional_exit_region(self, x: NDArray[np.float64], m: int, obs: Observation) -> bool:
+        """R_m (4.17)–(4.18): R_e ∖ R_a with ψ(x, x − Π) ∈ [π, 2π] (m = 1) or [0, π].
+
+        Decided by the sign of x × (x − Π): ≤ 0 for R_1, ≥ 0 for R_−1 (SPEC §2).
+        """
+        if not self.exit_region(x, obs) or obs.seg_d >= self._ra:
+            return False
+        _, cross = self._normal_terms(float(x[0]), float(x[1]), obs)
+        return cross <= 0.0 if m == 1 else cross >= 0.0
+
+    def exit_with_progress(
+        self, x: NDArray[np.float64], q: NonconvexState, obs: Observation
+    ) -> bool:
+        """ER^h_m (4.22): x ∈ R_m ∪ R_a and ‖h‖ − ‖x‖ ≥ ε."""
+        h1, h2 = q.hit_point
+        if math.hypot(h1, h2) - math.hypot(float(x[0]), float(x[1])) < self.params.epsilon:
+            return False
+        return self.always_exit_region(x, obs) or self.directional_exit_region(x, q.m, obs)
+
+    def region(self, x: NDArray[np.float64], obs: Observation) -> str:
+        """Which region of Fig. 4.8 holds x: one of :data:`REGIONS` (R_1 on ψ = π ties)."""
+        if not self.in_band(obs):
+            return "outside"
+        if self.landing_region(x, obs):
+            return "landing"
+        if self.always_exit_region(x, obs):
+            return "always_exit"
+        return "exit_1" if self.directional_exit_region(x, 1, obs) else "exit_-1"
+
+    def jump_set_0(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """J_0 = N_γs(D_ra(O^M_W)) ∩ R_l, (4.19)."""
+        return obs.d <= self._land and self.landing_region(x, obs)
+
+    def flow_set_0(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """F_0 = (W ∖ int D_{ra+γs}(O^M_W)) ∪ R_e, (4.20)."""
+        if obs.k < 0 or obs.d >= self._land:
+            return True
+        return self.exit_region(x, obs)
+
+    def jump_set_m(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
+        """J_m = (W ∖ int D_{ra+γ}(O^M_W)) ∪ ER^h_m ∪ B_δ(0), (4.21)."""
+        if obs.k < 0 or obs.d >= self._band:
+            return True
+        if math.hypot(float(x[0]), float(x[1])) <= self.params.delta:
+            return True
+        return self.exit_with_progress(x, q, obs)
+
+    def flow_set_m(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
+        """F_m = (R_l ∪ R_−m ∪ R_m ∪ R_a) ∖ ER^h_m — the band minus ER^h_m, (4.24)."""
+        return self.in_band(obs) and not self.exit_with_progress(x, q, obs)
+
+
+def solver_config(params: Nonconvex2DParams, t_max: float, dt: float) -> SolverConfig:
+    """Solver settings for the chapter-4 controller.
+
+    The displacement per RK4 step is capped at min(γs, γ − γs)/8 and 1 cm (the drift of
+    a capped RK4 step along a level set of d is far below that; SPEC §2); the dwell time
+    defaults to one step dt.
+    """
+    dwell = dt if params.dwell_time is None else params.dwell_time
+    layer = min(params.gamma_s, params.gamma - params.gamma_s)
+    return SolverConfig(
+        t_max=t_max,
+        dt=dt,
+        max_displacement=min(0.125 * layer, 0.01),
+        dwell_time=dwell,
+        max_consecutive_jumps=MAX_CONSECUTIVE_JUMPS,
+        max_jumps=params.max_jumps,
+        event_tolerance=1e-6 * params.gamma_s,
+    )
+
+
+# -- parameters from the world: the thesis's rules ----------------------------------------
+
+CONTROLLER_KEYS = frozenset(
+    {
+        "safety_margin",
+        "alpha",
+        "gamma",
+        "gamma_s",
+        "beta",
+        "kappa_s",
+        "kappa_r",
+        "epsilon",
+        "delta",
+        "direction",
+        "dwell_time",
+        "max_jumps",
+    }
+)
+"""The scenario keys of ``type: hybrid_nonconvex_2d`` (besides ``type``)."""
+
+DEFAULT_SAFETY_MARGIN = 0.1
+"""rs when the file gives none: the thesis's value in every chapter-4 simulation."""
+
+
+def epsilon_h(target_distance: float, ra: float) -> float:
+    """ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra), the bound of Lemma 4.5 (4.23)."""
+    d0 = target_distance
+    return math.sqrt(max(d0 * d0 - ra * ra, 0.0)) - (d0 - ra)
+
+
+def reshaped_world(world: World, alpha: float) -> ReshapedWorld:
+    """M(O_W, α) of ``world``, memoised per (world, α): every start of a scenario and
+    every run of a campaign world shares one reshaping (it takes milliseconds)."""
+    return _reshape_cached(world, float(alpha))
+
+
+@lru_cache(maxsize=16)
+def _reshape_cached(world: World, alpha: float) -> ReshapedWorld:
+    return reshape(world, alpha)
+
+
+def _target_distance(reshaped: ReshapedWorld) -> float:
+    """d(0, O^M_W), O^M_0 included."""
+    scene = reshaped.scene
+    d = float(scene.observe(0.0, 0.0)[1])
+    return min(d, float(scene.workspace_distance(0.0, 0.0)))
+
+
+def params_for_start(
+    world: World,
+    radius: float,
+    safety_margin: float | None,
+    overrides: Mapping[str, Any],
+    start: Sequence[float],
+) -> Nonconvex2DParams:
+    """Every parameter of the chapter-4 controller for one start, checked (§4.4 summary).
+
+    ``world`` and ``start`` are in the target frame.  Defaults: rs = 0.1; α must be given
+    (Lemma 4.3 leaves it to the user; ``hybridnav check`` reports the admissible range);
+    γ = (α − ra)/2; γs = γ/2 (or β − ra when ``beta`` is given, Algorithm 4); κs = 0.5,
+    κr = 2 (Fig. 4.16); ε = ε_h/2 (4.23); δ = (d(0, O^M) − ra)/2; direction = +1.
+    Raises :class:`ParameterError` naming the key and the rule that failed.
+    """
+    unknown = set(overrides) - CONTROLLER_KEYS
+    if unknown:
+        key = sorted(unknown)[0]
+        raise ParameterError(
+            key,
+            f"unknown key for hybrid_nonconvex_2d; known: {', '.join(sorted(CONTROLLER_KEYS))}",
+        )
+    if not math.isfinite(radius) or radius < 0.0:
+        raise ParameterError("robot.radius", f"must be ≥ 0, got {radius!r}")
+    rs = (
+        DEFAULT_SAFETY_MARGIN
+        if safety_margin is None
+        else finite_positive("safety_margin", safety_margin)
+    )
+    ra = radius + rs
+    if "alpha" not in overrides:
+        raise ParameterError(
+            "alpha",
+            "is required for hybrid_nonconvex_2d: the reshaping radius α > ra of Lemma 4.3 "
+            "(`hybridnav check` reports the admissible values)",
+        )
+    alpha = finite_positive("alpha", overrides["alpha"])
+    if not alpha > ra:
+        raise ParameterError(
+            "alpha", f"α = {alpha:.6g} must exceed ra = r + rs = {ra:.6g} (Lemma 4.3)"
+        )
+    try:
+        reshaped = reshaped_world(world, alpha)
+    except ValueError as e:
+        raise ParameterError("alpha", str(e)) from None
+    check_admissible(world, reshaped, ra)
+    d0 = _target_distance(reshaped)
+    if not d0 > ra:
+        raise ParameterError(
+            "alpha",
+            f"the target is {d0:.6g} from the reshaped obstacles M(O_W, α), not farther than "
+            f"ra = {ra:.6g}: 0 ∉ int V_ra (Lemma 4.4); choose a smaller α",
+        )
+    hi = alpha - ra
+    gamma = finite_positive("gamma", overrides["gamma"]) if "gamma" in overrides else 0.5 * hi
+    if not gamma < hi:
+        raise ParameterError(
+            "gamma", f"γ = {gamma:.6g} must lie in (0, α − ra) = (0, {hi:.6g}) (4.13)"
+        )
+    if "beta" in overrides and "gamma_s" in overrides:
+        raise ParameterError("beta", "give beta or gamma_s, not both (γs = β − ra, Algorithm 4)")
+    if "beta" in overrides:
+        beta = finite_positive("beta", overrides["beta"])
+        if not ra < beta < ra + gamma:
+            raise ParameterError(
+                "beta",
+                f"β = {beta:.6g} must lie in (ra, ra + γ) = ({ra:.6g}, {ra + gamma:.6g}) "
+                "(Algorithm 4: γs = β − ra < γ)",
+            )
+        gamma_s = beta - ra
+    elif "gamma_s" in overrides:
+        gamma_s = finite_positive("gamma_s", overrides["gamma_s"])
+    else:
+        gamma_s = 0.5 * gamma
+    if not gamma_s < gamma:
+        raise ParameterError("gamma_s", f"γs = {gamma_s:.6g} must lie in (0, γ = {gamma:.6g})")
+    kappa_s = finite_positive("kappa_s", overrides["kappa_s"]) if "kappa_s" in overrides else 0.5
+    kappa_r = finite_positive("kappa_r", overrides["kappa_r"]) if "kappa_r" in overrides else 2.0
+    eps_h = epsilon_h(d0, ra)
+    if "epsilon" in overrides:
+        epsilon = finite_positive("epsilon", overrides["epsilon"])
+        if not epsilon <= eps_h:
+            raise ParameterError(
+                "epsilon",
+                f"ε = {epsilon:.6g} must lie in (0, ε_h] with ε_h = √(d(0, O^M)² − ra²) − "
+                f"(d(0, O^M) − ra) = {eps_h:.6g} (Lemma 4.5, (4.23))",
+            )
+    else:
+        epsilon = 0.5 * eps_h
+    delta_hi = d0 - ra
+    if "delta" in overrides:
+        delta = finite_positive("delta", overrides["delta"])
+        if not delta < delta_hi:
+            raise ParameterError(
+                "delta",
+                f"δ = {delta:.6g} must lie in (0, d(0, O^M) − ra) = (0, {delta_hi:.6g}) (4.21)",
+            )
+    else:
+        delta = 0.5 * delta_hi
+    direction = overrides.get("direction", 1)
+    if isinstance(direction, bool) or direction not in (1, -1):
+        raise ParameterError(
+            "direction", f"must be 1 (clockwise) or -1 (counter-clockwise), got {direction!r}"
+        )
+    dwell, max_jumps = jump_settings(overrides)
+    check_start(world, reshaped, ra, (float(start[0]), float(start[1])))
+    return Nonconvex2DParams(
+        r=radius,
+        rs=rs,
+        alpha=alpha,
+        gamma=gamma,
+        gamma_s=gamma_s,
+        kappa_s=kappa_s,
+        kappa_r=kappa_r,
+        epsilon=epsilon,
+        delta=delta,
+        direction=int(direction),
+        dwell_time=dwell,
+        max_jumps=max_jumps,
+        reshaped=reshaped,
+    )
+
+
+def check_admissible(world: World, reshaped: ReshapedWorld, ra: float) -> None:
+    """Lemma 4.3 and Assumption 4.2 for α (raises ParameterError with the reason)."""
+    from hybridnav.geometry import reshaping
+
+    check = getattr(reshaping, "admissibility", None)
+    if check is None:  # pragma: no cover - the helpers land with the reshaping module
+        return
+    report = check(world, reshaped.alpha, ra, reshaped=reshaped)
+    if not report.ok:
+        raise ParameterError("alpha", "; ".join(report.reasons))
+
+
+def check_start(world: World, reshaped: ReshapedWorld, ra: float, x0: Sequence[float]) -> None:
+    """x(0, 0) ∈ V_ra: at least ra from the modified obstacles (Theorem 4.1), and so from
+    the true ones (the closing is extensive)."""
+    from hybridnav.perception.reshaped2d import ReshapedMapPerception
+
+    obs = ReshapedMapPerception(reshaped).observe(np.asarray(x0, dtype=float))
+    true_d = world.clearance(x0)
+    if true_d < ra:
+        raise ParameterError(
+            "robot.start",
+            f"the start is {true_d:.6g} from an obstacle, closer than ra = r + rs = {ra:.6g}: "
+            "it must lie in the free workspace W_ra",
+        )
+    if obs.k >= 0 and obs.d < ra:
+        raise ParameterError(
+            "robot.start",
+            f"the start is {obs.d:.6g} from the reshaped obstacles M(O_W, α), closer than "
+            f"ra = {ra:.6g}: it lies in what the reshaping removed from the free space; "
+            "Theorem 4.1 needs x(0) ∈ V_ra (choose a smaller α)",
+        )
+
+
+def worst_case_speed(params: Nonconvex2DParams, starts: Sequence[Sequence[float]]) -> float:
+    """max(κs·max‖x(0)‖, κr): move-to-target never increases ‖x‖ and ‖v‖ = 1; avoidance
+    phases end with ‖x‖ ≤ ‖h‖ − ε, so κs‖x‖ stays below κs·max‖x(0)‖ + κs·(trip)
+    — bounded here by the move-to-target speed from the farthest start plus κr."""
+    radius = max((math.hypot(s[0], s[1]) for s in starts), default=0.0)
+    return max(params.kappa_s * radius, params.kappa_r)
+
+
+def sampled_data_check(
+    params: Nonconvex2DParams,
+    world: World,
+    starts: Sequence[Sequence[float]],
+    control_rate: float,
+    max_speed: float | None,
+) -> None:
+    """Refuse a control period in which the robot could cross a layer (SPEC §5).
+
+    With u held for T the robot moves v·T per tick; it must stay below γs (the landing
+    layer is not jumped over into D_ra) and below γ − γs (a held tangent step does not
+    leave the band).
+    """
+    v = worst_case_speed(params, starts)
+    if max_speed is not None:
+        v = min(v, max_speed)
+    step = v / control_rate
+    limit = min(params.gamma_s, params.gamma - params.gamma_s)
+    if not step < limit:
+        need_rate = v / limit
+        raise ParameterError(
+            "simulation.control_rate",
+            f"the robot can move up to {step:.3g} m per control period (speed bound "
+            f"{v:.3g} m/s at {control_rate:g} Hz), not below min(γs, γ − γs) = "
+            f"{limit:.3g} m: raise control_rate above {need_rate:.3g} Hz or set "
+            f"robot.max_speed below {limit * control_rate:.3g} m/s",
+        )
+
+
+NOISE_FACTOR = 2.0
+"""The layers must exceed NOISE_FACTOR·σ of the range noise (as §3.6 asks in chapter 3)."""
+
+
+def noise_check(params: Nonconvex2DParams, noise_std: float) -> None:
+    """With range noise ±δ (δ = 2σ) the landing layer and the band beyond it must be
+    wider than δ: γs > δ and γ − γs > δ, so noise neither lands the robot in D_ra nor
+    throws it out of the band."""
+    if noise_std <= 0.0:
+        return
+    delta = NOISE_FACTOR * noise_std
+    if not params.gamma_s > delta:
+        raise ParameterError(
+            "gamma_s", f"γs = {params.gamma_s:.3g} must exceed the range noise 2σ = {delta:.3g}"
+        )
+    if not params.gamma - params.gamma_s > delta:
+        raise ParameterError(
+            "gamma",
+            f"γ − γs = {params.gamma - params.gamma_s:.3g} must exceed the range noise "
+            f"2σ = {delta:.3g}",
+        )
+
+
+def sensing_check(params: Nonconvex2DParams, sensing_range: float) -> None:
+    """§4.6: the range-bearing sensor needs a sensing radius Rs > 2α."""
+    if not sensing_range > 2.0 * params.alpha:
+        raise ParameterError(
+            "sensing.range",
+            f"the sensing radius Rs = {sensing_range:g} must exceed 2α = "
+            f"{2.0 * params.alpha:.6g} (§4.6)",
+        )
+
+
+def scan_perception(params: Nonconvex2DParams, smoothing_beams: int = 1) -> Any:
+    """The sensor-based chapter-4 perception (Algorithms 3–4): the virtual ring of radius
+    vr = ra + γ (4.40) on each scan."""
+    from hybridnav.perception.ring2d import RingScanPerception
+
+    return RingScanPerception(
+        params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams
+    )
+
+
+def check_report(
+    world: World,
+    radius: float,
+    safety_margin: float | None,
+    overrides: Mapping[str, Any],
+    starts: Sequence[Sequence[float]],
+) -> dict[str, Any]:
+    """What `hybridnav check` prints: α's admissibility, ε_h, the ranges and the values."""
+    per_start = [params_for_start(world, radius, safety_margin, overrides, s) for s in starts]
+    p = per_start[0]
+    assert p.reshaped is not None
+    d0 = _target_distance(p.reshaped)
+    return {
+        "controller": "hybrid_nonconvex_2d",
+        "obstacles": len(world.obstacles),
+        "bounded_workspace": world.workspace is not None,
+        "r": radius,
+        "alpha": p.alpha,
+        "modified_obstacles": len(p.reshaped.obstacles),
+        "fused_with_wall": [i for i in p.reshaped.workspace_members],
+        "modified_members": [list(m) for m in p.reshaped.members],
+        "target_distance_modified": d0,
+        "epsilon_h": epsilon_h(d0, p.ra),
+        "ranges": {
+            "alpha": [p.ra, math.inf],
+            "gamma": [0.0, p.alpha - p.ra],
+            "gamma_s": [0.0, p.gamma],
+            "epsilon": [0.0, epsilon_h(d0, p.ra)],
+            "delta": [0.0, d0 - p.ra],
+            "kappa_s": [0.0, math.inf],
+            "kappa_r": [0.0, math.inf],
+        },
+        "values": {
+            "safety_margin": p.rs,
+            "ra": p.ra,
+            "alpha": p.alpha,
+            "gamma": p.gamma,
+            "gamma_s": p.gamma_s,
+            "kappa_s": p.kappa_s,
+            "kappa_r": p.kappa_r,
+            "epsilon": p.epsilon,
+            "delta": p.delta,
+            "direction": p.direction,
+            "dwell_time": (
+                p.dwell_time if p.dwell_time is not None else "one step (simulation.dt)"
+            ),
+            "max_jumps": p.max_jumps,
+        },
+    }

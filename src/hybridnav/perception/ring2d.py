@@ -1,0 +1,515 @@
+"""The virtual ring of §4.6: chapter 4 from one range scan (Algorithms 3–4).
+
+In an unknown world the modified obstacles M(O_W, α) cannot be computed in advance.  The
+thesis rolls a virtual ring ∂B_vr(c) with the robot instead: its centre follows
+``c = Π(x, O_W) + vr (x − Π)/‖x − Π‖`` (4.40), (4.42), and when the ring touches the
+scanned boundary at several points, the robot uses its projection onto the arc
+``Y = ∂B_vr(c) ∩ CH(c, PJ(c, O_W))`` (4.41) in place of Π(x, O_W) — a local
+reshaping by the ring, as in Remark 4.4.
+
+**What this module computes.**  With ring radius vr, the admissible ring centres are
+``C = {c : d(c, O_W) ≥ vr}`` (no ring cuts into an obstacle), and ``V = C ⊕ B_vr`` is the
+free space the rolling ring sweeps — the opening of Remark 4.2 with α = vr.  For x in V,
+``d(x, M(O_W, vr)) = vr − d(x, C)``: the ring whose centre c* = Π(x, C) is nearest to x
+is the one the thesis rolls along the boundary, and
+
+- when c* has a single contact (the ring touches ∂O_W once), c* is exactly (4.42) and
+  Π = Π(x, O_W) — nothing changes;
+- when it touches several points (a concavity or a gap narrower than 2vr), c* is where
+  the ring sits wedged against all of them (Fig. 4.15), and the projection of x onto
+  ∂B_vr(c*) is its projection onto the arc Y between the contacts (x − c* lies in the
+  cone CH(c*, PJ(c*)), the normal cone of C at c*).  The distance reported is
+  vr − ‖x − c*‖, the distance to the locally reshaped boundary.
+
+**Decision** (SPEC §2 gives (4.40)–(4.42) without saying where the ring goes once it is
+wedged): (4.42) read literally puts the ring across the second wall whenever it has two
+contacts; the ring is instead placed at c* = Π(x, C), computed exactly for the scanned
+points (the boundary of the union of the disks B_vr(λ_j) around the returns: the radial
+point of one disk or the crossing of two), so the reported Π and d are continuous and
+the ring never cuts into what was seen.  Case B of Algorithm 4 (several projections on
+entering the β-neighbourhood) is the same construction met in move-to-target mode: the
+locally reshaped distance reaches β at the fillet, and the landing follows as in Case A.
+vr = ra + γ, the band's outer radius, as (4.40) sets it; a robot inside a gap narrower
+than 2vr (no ring holds it) gets the raw answer.
+
+The straight-path test (seg_d, the rectangle (4.38)–(4.39)) and the segmentation are
+those of the chapter-3 :class:`~hybridnav.perception.scan2d.ScanPerception`, on the raw
+returns: a straight path that misses every scanned point by ra is free for the real
+robot even where the ring would have filled a gap.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from hybridnav.perception.base import Observation
+from hybridnav.perception.scan2d import ScanPerception
+from hybridnav.sensors.scan import LaserScan
+
+__all__ = ["RingScanPerception", "ring_center"]
+
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def _valid(
+    cx: float, cy: float, qx: NDArray[np.float64], qy: NDArray[np.float64], n: int, lim2: float
+) -> bool:
+    """Every one of the first n points is at least √lim2 from (cx, cy)."""
+    for k in range(n):
+        dx = cx - qx[k]
+        dy = cy - qy[k]
+        if dx * dx + dy * dy < lim2:
+            return False
+    return True
+
+
+_REFINE_RADIUS = 0.02
+"""The exact search visits the circles passing within this of the best cheap candidate
+(m); the candidates sample ∂C at the scan's spacing, far finer than this."""
+
+
+@njit(cache=True)
+def _violator(
+    cx: float,
+    cy: float,
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    n: int,
+    lim2: float,
+    hint: int,
+) -> int:
+    """Index of a point closer than √lim2 to (cx, cy), −1 if none; ``hint`` (the last
+    violator found) is tried first, since neighbouring candidates share violators."""
+    if 0 <= hint < n:
+        dx = cx - qx[hint]
+        dy = cy - qy[hint]
+        if dx * dx + dy * dy < lim2:
+            return hint
+    for k in range(n):
+        dx = cx - qx[k]
+        dy = cy - qy[k]
+        if dx * dx + dy * dy < lim2:
+            return k
+    return -1
+
+
+@njit(cache=True)
+def _crossing(
+    ax: float, ay: float, bx: float, by: float, vr: float, x1: float, x2: float
+) -> tuple[bool, float, float]:
+    """The crossing of ∂B_vr(a) and ∂B_vr(b) nearer (x1, x2); False when they do not
+    cross."""
+    dx = bx - ax
+    dy = by - ay
+    dd = dx * dx + dy * dy
+    if dd >= 4.0 * vr * vr or dd == 0.0:
+        return (False, math.nan, math.nan)
+    dl = math.sqrt(dd)
+    h = math.sqrt(vr * vr - 0.25 * dd)
+    mx = ax + 0.5 * dx
+    my = ay + 0.5 * dy
+    nx = -dy / dl
+    ny = dx / dl
+    p1x = mx + h * nx
+    p1y = my + h * ny
+    p2x = mx - h * nx
+    p2y = my - h * ny
+    if (p1x - x1) ** 2 + (p1y - x2) ** 2 <= (p2x - x1) ** 2 + (p2y - x2) ** 2:
+        return (True, p1x, p1y)
+    return (True, p2x, p2y)
+
+
+_FEATURE_COS = math.cos(math.radians(15.0))
+"""A return where the scanned boundary turns by more than 15° (or ends) is a feature."""
+
+
+@njit(cache=True)
+def _is_feature(
+    k: int, qx: NDArray[np.float64], qy: NDArray[np.float64], qi: NDArray[np.int64], m: int
+) -> bool:
+    """λ_k ends a run of returns or the boundary turns sharply there."""
+    if k == 0 or k + 1 >= m or qi[k] - qi[k - 1] != 1 or qi[k + 1] - qi[k] != 1:
+        return True
+    ax = qx[k] - qx[k - 1]
+    ay = qy[k] - qy[k - 1]
+    bx = qx[k + 1] - qx[k]
+    by = qy[k + 1] - qy[k]
+    la = math.hypot(ax, ay)
+    lb = math.hypot(bx, by)
+    if la == 0.0 or lb == 0.0:
+        return True
+    return (ax * bx + ay * by) < _FEATURE_COS * la * lb
+
+
+@njit(cache=True)
+def _normal(
+    k: int,
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    qi: NDArray[np.int64],
+    m: int,
+    x1: float,
+    x2: float,
+) -> tuple[bool, float, float]:
+    """The unit normal of the scanned boundary at λ_k, towards the sensor, from the
+    returns of the neighbouring beams (False for an isolated return)."""
+    a = k - 1 if k > 0 and qi[k] - qi[k - 1] == 1 else k
+    b = k + 1 if k + 1 < m and qi[k + 1] - qi[k] == 1 else k
+    if a == b:
+        return (False, 0.0, 0.0)
+    tx = qx[b] - qx[a]
+    ty = qy[b] - qy[a]
+    tl = math.hypot(tx, ty)
+    if tl == 0.0:
+        return (False, 0.0, 0.0)
+    nx = -ty / tl
+    ny = tx / tl
+    if nx * (x1 - qx[k]) + ny * (x2 - qy[k]) < 0.0:
+        nx = -nx
+        ny = -ny
+    return (True, nx, ny)
+
+
+@njit(cache=True)
+def _nearest_uncovered(
+    k: int,
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    m: int,
+    x1: float,
+    x2: float,
+    vr: float,
+    tol: float,
+) -> tuple[bool, float, float]:
+    """The point of ∂B_vr(λ_k) nearest x that no other disk B_{vr−tol}(λ_j) covers."""
+    ax = x1 - qx[k]
+    ay = x2 - qy[k]
+    ra_ = math.hypot(ax, ay)
+    phi = math.atan2(ay, ax) if ra_ > 0.0 else 0.0
+    rc = vr - tol
+    lo_j = np.empty(m)
+    hi_j = np.empty(m)
+    n = 0
+    for j in range(m):
+        if j == k:
+            continue
+        dx = qx[j] - qx[k]
+        dy = qy[j] - qy[k]
+        dd = dx * dx + dy * dy
+        if dd == 0.0:
+            continue
+        dl = math.sqrt(dd)
+        # circle k's points inside disk j: cos(θ − ψ) > (vr² + D² − rc²)/(2 vr D)
+        c = (vr * vr + dd - rc * rc) / (2.0 * vr * dl)
+        if c >= 1.0:
+            continue
+        if c <= -1.0:
+            return (False, math.nan, math.nan)
+        w = math.acos(c)
+        dpsi = math.atan2(dy, dx) - phi
+        dpsi = (dpsi + math.pi) % _TWO_PI - math.pi
+        lo_j[n] = dpsi - w
+        hi_j[n] = dpsi + w
+        n += 1
+    lo = 0.0
+    hi = 0.0
+    covered = False
+    for j in range(n):
+        if lo_j[j] < 0.0 < hi_j[j]:
+            covered = True
+            lo = min(lo, lo_j[j])
+            hi = max(hi, hi_j[j])
+    if not covered:
+        return (True, qx[k] + vr * math.cos(phi), qy[k] + vr * math.sin(phi))
+    changed = True
+    while changed:
+        changed = False
+        if hi - lo >= _TWO_PI:
+            return (False, math.nan, math.nan)
+        for j in range(n):
+            for shift in (-_TWO_PI, 0.0, _TWO_PI):
+                a = lo_j[j] + shift
+                b = hi_j[j] + shift
+                if a < hi and b > lo and (a < lo or b > hi):
+                    lo = min(lo, a)
+                    hi = max(hi, b)
+                    changed = True
+    if hi - lo >= _TWO_PI:
+        return (False, math.nan, math.nan)
+    # the nearer end of the covered arc (the distance to x grows with |θ|)
+    th = phi + (lo if -lo < hi else hi)
+    return (True, qx[k] + vr * math.cos(th), qy[k] + vr * math.sin(th))
+
+
+@njit(cache=True)
+def _exhaustive(
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    qr: NDArray[np.float64],
+    m: int,
+    x1: float,
+    x2: float,
+    vr: float,
+    lim2: float,
+    dmin: float,
+) -> tuple[float, float, int, int]:
+    """Π(x, C) by enumeration: every radial point and every crossing of two circles
+    (O(m³) at worst; the reference the rolling search is tested against)."""
+    best = math.inf
+    bx = math.nan
+    by = math.nan
+    for j in range(m):
+        t = vr - qr[j]
+        if t >= best or t < 0.0:
+            continue
+        px = x1 - t * (qx[j] - x1) / qr[j]
+        py = x2 - t * (qy[j] - x2) / qr[j]
+        if _valid(px, py, qx, qy, m, lim2):
+            best = t
+            bx = px
+            by = py
+    lower = vr - dmin
+    for i in range(m):
+        for j in range(i + 1, m):
+            dx = qx[j] - qx[i]
+            dy = qy[j] - qy[i]
+            dd = dx * dx + dy * dy
+            if dd >= 4.0 * vr * vr or dd == 0.0:
+                continue
+            dl = math.sqrt(dd)
+            h = math.sqrt(vr * vr - 0.25 * dd)
+            mx = qx[i] + 0.5 * dx
+            my = qy[i] + 0.5 * dy
+            for side in range(2):
+                sgn = 1.0 - 2.0 * side
+                px = mx - sgn * h * dy / dl
+                py = my + sgn * h * dx / dl
+                t = math.hypot(px - x1, py - x2)
+                if t >= best or t < lower - 1e-12:
+                    continue
+                if _valid(px, py, qx, qy, m, lim2):
+                    best = t
+                    bx = px
+                    by = py
+    if not best < vr:
+        return (math.nan, math.nan, 0, 3)
+    return (bx, by, 0, 2)
+
+
+
+@njit(cache=True)
+def _ring_center_kernel(
+    ranges: NDArray[np.float64],
+    angle_min: float,
+    inc: float,
+    rmin: float,
+    rmax: float,
+    x1: float,
+    x2: float,
+    heading: float,
+    vr: float,
+    tol: float,
+) -> tuple[float, float, int, int]:
+    """(cx, cy, contacts, status): c* = Π(x, C) for the returns within 2vr of x.
+
+    contacts is 1 for a single contact and 2 for several (a wedged ring).
+
+    status 0: no return within vr (x ∈ C); 1: single contact, c* is (4.42); 2: several
+    contacts (wedged ring); 3: no admissible centre within vr of x (a gap narrower
+    than 2vr holds x).  A centre is admissible when every return is at least vr − tol
+    from it.
+    """
+    n = ranges.shape[0]
+    qx = np.empty(n)
+    qy = np.empty(n)
+    qr = np.empty(n)
+    qi = np.empty(n, dtype=np.int64)
+    m = 0
+    jmin = -1
+    dmin = math.inf
+    for i in range(n):
+        r = ranges[i]
+        if not (r >= rmin and r <= rmax) or r >= 2.0 * vr:
+            continue
+        th = heading + angle_min + i * inc
+        qx[m] = x1 + r * math.cos(th)
+        qy[m] = x2 + r * math.sin(th)
+        qr[m] = r
+        qi[m] = i
+        if r < dmin:
+            dmin = r
+            jmin = m
+        m += 1
+    if jmin < 0 or dmin >= vr:
+        return (x1, x2, 0, 0)
+    lim = vr - tol
+    lim2 = lim * lim
+    # the radial point of the nearest return's disk: (4.42); optimal whenever admissible,
+    # since every centre of C is at least vr − d(x, O_W) from x
+    ex = (qx[jmin] - x1) / dmin
+    ey = (qy[jmin] - x2) / dmin
+    cx = x1 + (dmin - vr) * ex
+    cy = x2 + (dmin - vr) * ey
+    if _valid(cx, cy, qx, qy, m, lim2):
+        return (cx, cy, 1, 1)
+    # wedged ring: c* lies on ∂C, i.e. on the part of some circle ∂B_vr(λ_k) that no
+    # other disk covers.  1) An upper bound from points of ∂C found cheaply: the radial
+    # points of every circle and the offset points λ_k + vr·n_k (n_k the normal of the
+    # scanned boundary at λ_k, from its neighbours), the ones no disk covers.
+    cxs = np.empty(2 * m)
+    cys = np.empty(2 * m)
+    cts = np.empty(2 * m)
+    nc = 0
+    for k in range(m):
+        cxs[nc] = qx[k] + vr * (x1 - qx[k]) / qr[k]
+        cys[nc] = qy[k] + vr * (x2 - qy[k]) / qr[k]
+        cts[nc] = abs(vr - qr[k])
+        nc += 1
+        ok, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
+        if ok:
+            cxs[nc] = qx[k] + vr * nx
+            cys[nc] = qy[k] + vr * ny
+            cts[nc] = math.hypot(cxs[nc] - x1, cys[nc] - x2)
+            nc += 1
+    best = math.inf
+    bx = math.nan
+    by = math.nan
+    hint = 0
+    for ci in np.argsort(cts[:nc]):  # nearest first: the first admissible one is the bound
+        hint = _violator(cxs[ci], cys[ci], qx, qy, m, lim2, hint)
+        if hint < 0:
+            best = cts[ci]
+            bx = cxs[ci]
+            by = cys[ci]
+            hint = 0
+            break
+    # 1b) Where the scanned boundary ends or turns sharply (a convex corner, the edge
+    # of a gap) a circle keeps a long uncovered arc that the offset points miss: its
+    # nearest uncovered point exactly.
+    for k in range(m):
+        if abs(vr - qr[k]) >= best or not _is_feature(k, qx, qy, qi, m):
+            continue
+        ok, px, py = _nearest_uncovered(k, qx, qy, m, x1, x2, vr, tol)
+        if ok:
+            t = math.hypot(px - x1, py - x2)
+            if t < best:
+                best = t
+                bx = px
+                by = py
+    # 2) The exact nearest point of ∂C near that bound.  c* is the radial point of one
+    # circle (all were tried above) or a vertex of ∂C, a crossing of two circles
+    # through its neighbourhood: try the crossings of the circles passing within
+    # _REFINE_RADIUS of the best point found.
+    if best < math.inf:
+        near = np.empty(m, dtype=np.int64)
+        ns = 0
+        for k in range(m):
+            if abs(math.hypot(qx[k] - bx, qy[k] - by) - vr) <= _REFINE_RADIUS:
+                near[ns] = k
+                ns += 1
+        cbx = bx
+        cby = by
+        for a in range(ns):
+            i = near[a]
+            for b2 in range(a + 1, ns):
+                j = near[b2]
+                ok, px, py = _crossing(qx[i], qy[i], qx[j], qy[j], vr, cbx, cby)
+                if not ok:
+                    continue
+                t = math.hypot(px - x1, py - x2)
+                if t >= best or math.hypot(px - cbx, py - cby) > 2.0 * _REFINE_RADIUS:
+                    continue
+                hint = _violator(px, py, qx, qy, m, lim2, hint)
+                if hint < 0:
+                    best = t
+                    bx = px
+                    by = py
+                    hint = 0
+    if not best < vr:
+        return (math.nan, math.nan, 0, 3)
+    cx = bx
+    cy = by
+    return (cx, cy, 2, 2)
+
+
+def ring_center(
+    scan: LaserScan,
+    x: NDArray[np.float64],
+    ring_radius: float,
+    heading: float = 0.0,
+    tolerance: float = 5e-3,
+    ranges: NDArray[np.float64] | None = None,
+) -> tuple[NDArray[np.float64], int, int]:
+    """(c*, contacts, status) of the virtual ring at x; see :func:`_ring_center_kernel`."""
+    rr = scan.ranges if ranges is None else ranges
+    cx, cy, contacts, status = _ring_center_kernel(
+        np.ascontiguousarray(rr, dtype=np.float64),
+        scan.angle_min,
+        scan.angle_increment,
+        scan.range_min,
+        scan.range_max,
+        float(x[0]),
+        float(x[1]),
+        float(heading),
+        float(ring_radius),
+        float(tolerance),
+    )
+    return np.array([cx, cy]), int(contacts), int(status)
+
+
+@dataclass(frozen=True)
+class RingScanPerception(ScanPerception):
+    """Algorithms 3–4: the chapter-4 observation from one scan, through the virtual ring.
+
+    Same constructor as :class:`ScanPerception` (r, rs, γ, and its keyword options) plus
+    ``ring_radius`` vr (None: ra + γ, as (4.40) sets it).  ``observe_scan`` returns the
+    :class:`Observation` of the locally reshaped boundary (see the module docstring);
+    ``n_closest`` is 1 when the ring touches the scanned boundary once and 2 when it is
+    wedged against several points.
+    """
+
+    ring_radius: float | None = None
+
+    @property
+    def vr(self) -> float:
+        """The ring radius in use."""
+        return self.ra + self.gamma if self.ring_radius is None else float(self.ring_radius)
+
+    def observe_scan(
+        self, scan: LaserScan, x: NDArray[np.float64], heading: float = 0.0
+    ) -> Observation:
+        """The observation at x: Algorithm 4's raw quantities, then the ring (4.40)–(4.42)."""
+        raw = super().observe_scan(scan, x, heading)
+        vr = self.vr
+        if raw.k < 0 or not raw.d < vr:
+            return raw
+        ranges = self.smoothed(scan)
+        cx, cy, contacts, status = _ring_center_kernel(
+            np.ascontiguousarray(ranges, dtype=np.float64),
+            scan.angle_min,
+            scan.angle_increment,
+            scan.range_min,
+            scan.range_max,
+            float(x[0]),
+            float(x[1]),
+            float(heading),
+            vr,
+            self.tie,
+        )
+        if status != 2:
+            return raw
+        x1 = float(x[0])
+        x2 = float(x[1])
+        t = math.hypot(x1 - cx, x2 - cy)
+        if t == 0.0:
+            return raw
+        s = vr / t
+        px = cx + (x1 - cx) * s
+        py = cy + (x2 - cy) * s
+        return Observation(vr - t, raw.k, px, py, contacts, raw.seg_d)

@@ -1,0 +1,87 @@
+"""The chapter-4 scenarios and the extra figures of `reproduce chapter4`."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hybridnav.cli import main
+from hybridnav.reproduce_ch4 import (
+    EXTRA_FIGURES,
+    APFSettings,
+    apf_comparison_figure,
+    apf_runs,
+    reshaping_figure,
+)
+from hybridnav.runner import run_scenario
+from hybridnav.scenario import load_scenario
+from hybridnav.viz.nonconvex import hit_points
+
+CHAPTER4 = ["fig4-16-map", "fig4-7-map", "fig4-8-map", "fig4-18-map", "u-trap"]
+# fig4-19 (LiDAR, a world violating Assumption 4.2) waits for the sensor-based chapter-4
+# perception: the map-based admissibility check refuses it today.
+
+
+@pytest.mark.parametrize("name", CHAPTER4)
+def test_scenario_passes_check(name: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["check", name]) == 0
+    out = capsys.readouterr().out
+    assert f"{name}: valid" in out and "hybrid_nonconvex_2d" in out
+
+
+@pytest.mark.parametrize("name", CHAPTER4)
+def test_every_run_reaches_without_collision(name: str) -> None:
+    scenario = load_scenario(name)
+    result = run_scenario(scenario)
+    assert result.all_reached and not result.any_collision
+    for run in result.runs:
+        eps = run.params.epsilon
+        norms = [math.hypot(*h.h) for h in hit_points(run)]
+        # Theorem 4.1's mechanism: each hit point ε closer to the target than the last
+        assert all(b <= a - eps for a, b in itertools.pairwise(norms)), norms
+        # the centre keeps ra from the true obstacles (the modified ones enclose them)
+        assert run.min_clearance >= run.params.rs - 1e-3 * run.params.alpha
+    if name == "fig4-16-map":
+        assert 4 <= len(hit_points(result.runs[0])) <= 6
+    if name == "fig4-18-map":
+        assert len(result.runs) == 10 and result.runs[0].params.r == 0.0
+
+
+def test_extra_figures_are_listed() -> None:
+    assert set(EXTRA_FIGURES) == {"reshaping", "virtual_ring", "apf_comparison"}
+
+
+def test_potential_field_stalls_in_the_u_trap(tmp_path: Path) -> None:
+    scenario = load_scenario("u-trap")
+    result = run_scenario(scenario)
+    assert result.all_reached
+    runs, apf = apf_runs(scenario, result.runs[0].params)
+    assert apf.k_att == result.runs[0].params.kappa_s  # the same pull to the target
+    for r in runs:
+        assert r.status == "stalled"
+        assert r.min_clearance > 0.0
+        x1, x2 = r.arc.x[-1]
+        assert -5.0 < x1 < -2.2 and abs(x2) < 1.8  # stuck inside the U
+        assert r.final_distance > 2.0
+    # a weaker pull does not get it out either
+    weak, _ = apf_runs(scenario, result.runs[0].params, APFSettings(k_att=0.2, t_max=30.0))
+    assert all(r.status != "reached" for r in weak)
+    paths, info = apf_comparison_figure(scenario, result, tmp_path)
+    assert [p.name for p in paths] == ["u-trap-apf-comparison.png"]
+    assert paths[0].stat().st_size > 20_000
+    assert [b["status"] for b in info["baseline_runs"]] == ["stalled"] * len(runs)
+    np.testing.assert_allclose(
+        [b["start"] for b in info["baseline_runs"]], [list(s) for s in scenario.starts]
+    )
+
+
+def test_reshaping_figure_reports_the_areas(tmp_path: Path) -> None:
+    scenario = load_scenario("fig4-16-map")
+    result = run_scenario(scenario)
+    paths, info = reshaping_figure(scenario, result, tmp_path)
+    assert paths[0].name == "fig4-16-map-reshaping.png" and paths[0].stat().st_size > 10_000
+    assert 0.0 < info["added_by_reshaping"] < info["added_by_convex_hulls"]
