@@ -21,9 +21,35 @@ from hybridnav.runner import run_scenario
 from hybridnav.scenario import load_scenario
 from hybridnav.viz.nonconvex import hit_points
 
-CHAPTER4 = ["fig4-16-map", "fig4-7-map", "fig4-8-map", "fig4-18-map", "u-trap"]
-# fig4-19 (LiDAR, a world violating Assumption 4.2) waits for the sensor-based chapter-4
-# perception: the map-based admissibility check refuses it today.
+CHAPTER4 = [
+    "fig4-16-map",
+    "fig4-16",
+    "fig4-7-map",
+    "fig4-8-map",
+    "fig4-18-map",
+    "fig4-18",
+    "fig4-19",
+    "u-trap",
+]
+
+
+def test_fig4_19_world_is_refused_map_based_and_accepted_from_a_lidar() -> None:
+    """Assumption 4.2 fails in the Fig. 4.19 world: the map-based controller (Lemma 4.1)
+    refuses it with that reason; from a LiDAR the virtual ring takes over."""
+    from hybridnav.errors import ScenarioError
+    from hybridnav.scenario import parse_scenario, shipped_scenario_path
+
+    path = shipped_scenario_path("fig4-19")
+    assert path is not None
+    text = path.read_text()
+    assert load_scenario("fig4-19").sensing.type == "lidar"
+    head, _, _ = text.partition("sensing:")
+    tail = text.split("simulation:", 1)[1]
+    with pytest.raises(ScenarioError, match=r"Assumption 4\.2 fails"):
+        parse_scenario(head + "sensing:\n  type: map\nsimulation:" + tail, "fig4-19-map.yaml")
+    forced = text.replace("  epsilon: 0.1\n", "  epsilon: 0.1\n  require_assumption_4_2: true\n")
+    with pytest.raises(ScenarioError, match=r"Assumption 4\.2 fails"):
+        parse_scenario(forced, "fig4-19-strict.yaml")
 
 
 @pytest.mark.parametrize("name", CHAPTER4)
@@ -45,9 +71,9 @@ def test_every_run_reaches_without_collision(name: str) -> None:
         assert all(b <= a - eps for a, b in itertools.pairwise(norms)), norms
         # the centre keeps ra from the true obstacles (the modified ones enclose them)
         assert run.min_clearance >= run.params.rs - 1e-3 * run.params.alpha
-    if name == "fig4-16-map":
+    if name in ("fig4-16-map", "fig4-16"):
         assert 4 <= len(hit_points(result.runs[0])) <= 6
-    if name == "fig4-18-map":
+    if name in ("fig4-18-map", "fig4-18"):
         assert len(result.runs) == 10 and result.runs[0].params.r == 0.0
 
 

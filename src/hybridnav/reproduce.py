@@ -94,7 +94,20 @@ CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
             "the -regions.png: landing, always-exit and directional exit regions (Fig. 4.8) "
             "and the flow and jump sets of m = 0, 1, −1 (Fig. 4.11) around a U",
         ),
+        FigureJob(
+            "4.16, 4.17 (LiDAR)",
+            "fig4-16",
+            "the Fig. 4.16 run from a LiDAR (Rs = 3 m, 1°) through the virtual ring of §4.6; "
+            "the -distance.png is Fig. 4.17",
+        ),
         FigureJob("4.18", "fig4-18-map", "10 starts of a point robot among 8 non-convex obstacles"),
+        FigureJob("4.18 (LiDAR)", "fig4-18", "the same 10 starts from a LiDAR (Rs = 3 m, 1°)"),
+        FigureJob(
+            "4.19",
+            "fig4-19",
+            "from a LiDAR, two obstacles closer than 2α that the reshaping does not fuse "
+            "(Assumption 4.2 fails; a map-based run is refused)",
+        ),
         FigureJob(
             "U-trap",
             "u-trap",

@@ -464,3 +464,46 @@ def test_closed_loop_from_scans_follows_the_map_run() -> None:
     assert by_scan.jumps == by_map.jumps >= 2
     assert by_scan.min_clearance >= p.rs - 1e-6
     assert by_scan.path_length == pytest.approx(by_map.path_length, rel=1e-2)
+
+
+def _smoothed_reference(
+    r: NDArray[np.float64], w: int, full: bool, rmax: float, gap: float
+) -> NDArray[np.float64]:
+    """Beam-by-beam average of the valid neighbours within ``gap``, written plainly."""
+    n = len(r)
+    out = r.copy()
+    for i in range(n):
+        if not (math.isfinite(r[i]) and 0.0 <= r[i] <= rmax):
+            continue
+        vals = []
+        for k in range(i - w // 2, i + w // 2 + 1):
+            if not 0 <= k < n:
+                if not full:
+                    continue
+                k %= n
+            if math.isfinite(r[k]) and 0.0 <= r[k] <= rmax and abs(r[k] - r[i]) <= gap:
+                vals.append(r[k])
+        out[i] = sum(vals) / len(vals)
+    return out
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.integers(0, 2**32 - 1),
+    st.sampled_from([3, 5, 7]),
+    st.booleans(),
+)
+def test_smoothing_matches_a_plain_reference(seed: int, w: int, full: bool) -> None:
+    """The smoothing kernel averages only returns of the same obstacle, across the 360°
+    seam only for a full scan, and leaves beams without a return alone."""
+    rng = np.random.default_rng(seed)
+    n = 360 if full else 200
+    inc = 2.0 * math.pi / 360
+    r = rng.uniform(0.5, 3.0, n)
+    r[rng.random(n) < 0.1] = np.nan
+    r[rng.random(n) < 0.05] = 5.0  # beyond range_max: no return
+    scan = LaserScan(-math.pi, inc, r, 4.0)
+    p = ScanPerception(0.1, 0.05, 0.05, smoothing_beams=w)
+    got = p.smoothed(scan)
+    want = _smoothed_reference(r, w, full, 4.0, p.gap)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12, equal_nan=True)

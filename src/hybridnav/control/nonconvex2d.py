@@ -279,6 +279,7 @@ CONTROLLER_KEYS = frozenset(
         "gamma",
         "gamma_s",
         "beta",
+        "require_assumption_4_2",
         "kappa_s",
         "kappa_r",
         "epsilon",
@@ -363,7 +364,12 @@ def params_for_start(
         reshaped = reshaped_world(world, alpha)
     except ValueError as e:
         raise ParameterError("alpha", str(e)) from None
-    check_admissible(world, reshaped, ra)
+    require_4_2 = overrides.get("require_assumption_4_2", True)
+    if not isinstance(require_4_2, bool):
+        raise ParameterError(
+            "require_assumption_4_2", f"must be true or false, got {require_4_2!r}"
+        )
+    check_admissible(world, reshaped, ra, require_assumption_4_2=require_4_2)
     d0 = _target_distance(reshaped)
     if not d0 > ra:
         raise ParameterError(
@@ -441,16 +447,33 @@ def params_for_start(
     )
 
 
-def check_admissible(world: World, reshaped: ReshapedWorld, ra: float) -> None:
-    """Lemma 4.3 and Assumption 4.2 for α (raises ParameterError with the reason)."""
-    from hybridnav.geometry import reshaping
+def check_admissible(
+    world: World, reshaped: ReshapedWorld, ra: float, *, require_assumption_4_2: bool = True
+) -> None:
+    """Assumption 4.1, Lemma 4.3 and Assumption 4.2 for α (raises ParameterError with
+    the reasons).
 
-    check = getattr(reshaping, "admissibility", None)
-    if check is None:  # pragma: no cover - the helpers land with the reshaping module
-        return
-    report = check(world, reshaped.alpha, ra, reshaped=reshaped)
-    if not report.ok:
-        raise ParameterError("alpha", "; ".join(report.reasons))
+    Without ``require_assumption_4_2`` a failure of Assumption 4.2 alone is accepted: the
+    sensor-based controller keeps the projection unique by the virtual ring of §4.6.2
+    (Fig. 4.19 runs in such a world); the map-based one needs it (Lemma 4.1).
+    """
+    from hybridnav.geometry.admissibility import admissibility
+
+    report = admissibility(world, reshaped.alpha, ra, reshaped=reshaped)
+    reasons = [
+        r
+        for r in report.reasons
+        if require_assumption_4_2 or not r.startswith("Assumption 4.2")
+    ]
+    if reasons:
+        raise ParameterError("alpha", "; ".join(reasons))
+
+
+def sensing_defaults(sensing_type: str, noise_std: float) -> dict[str, Any]:
+    """From a LiDAR the virtual ring (§4.6.2) keeps the projection unique where
+    Assumption 4.2 fails, so it is not required (``require_assumption_4_2: false``)."""
+    del noise_std
+    return {"require_assumption_4_2": False} if sensing_type == "lidar" else {}
 
 
 def check_start(world: World, reshaped: ReshapedWorld, ra: float, x0: Sequence[float]) -> None:
@@ -567,6 +590,12 @@ def check_report(
     p = per_start[0]
     assert p.reshaped is not None
     d0 = _target_distance(p.reshaped)
+    from hybridnav.geometry.admissibility import admissibility, largest_admissible_alpha
+
+    adm = admissibility(world, p.alpha, p.ra, reshaped=p.reshaped)
+    scan = largest_admissible_alpha(world, p.ra)
+    alpha_bar: Any = scan.alpha if scan.alpha is not None else "none"
+    a42: Any = "not checked" if adm.assumption_4_2 is None else adm.assumption_4_2
     return {
         "controller": "hybrid_nonconvex_2d",
         "obstacles": len(world.obstacles),
@@ -578,8 +607,21 @@ def check_report(
         "modified_members": [list(m) for m in p.reshaped.members],
         "target_distance_modified": d0,
         "epsilon_h": epsilon_h(d0, p.ra),
+        "admissibility": {
+            "assumption_4_1": adm.assumption_4_1,
+            "w_ra_components": adm.w_ra_components,
+            "target_clearance": adm.target_clearance,
+            "lemma_4_3_w_alpha_connected": adm.w_alpha_connected,
+            "w_alpha_components": adm.w_alpha_components,
+            "lemma_4_3_target_condition": adm.target_condition,
+            "d(0, W_alpha)": adm.target_distance_w_alpha,
+            "alpha - ra": p.alpha - p.ra,
+            "assumption_4_2": a42,
+            "largest_admissible_alpha": alpha_bar,
+            "largest_admissible_alpha_resolution": scan.resolution,
+        },
         "ranges": {
-            "alpha": [p.ra, math.inf],
+            "alpha": [p.ra, scan.alpha if scan.alpha is not None else math.inf],
             "gamma": [0.0, p.alpha - p.ra],
             "gamma_s": [0.0, p.gamma],
             "epsilon": [0.0, epsilon_h(d0, p.ra)],
@@ -598,6 +640,7 @@ def check_report(
             "epsilon": p.epsilon,
             "delta": p.delta,
             "direction": p.direction,
+            "require_assumption_4_2": overrides.get("require_assumption_4_2", True),
             "dwell_time": (
                 p.dwell_time if p.dwell_time is not None else "one step (simulation.dt)"
             ),

@@ -119,6 +119,7 @@ def _nonconvex2d() -> ControllerFamily:
         make_controller=nonconvex2d.HybridNonconvex2D,
         solver_config=nonconvex2d.solver_config,
         sampled_data_check=nonconvex2d.sampled_data_check,
+        sensing_defaults=nonconvex2d.sensing_defaults,
         noise_check=nonconvex2d.noise_check,
         scan_perception=nonconvex2d.scan_perception,
         sensing_check=nonconvex2d.sensing_check,

@@ -32,10 +32,14 @@ locally reshaped distance reaches β at the fillet, and the landing follows as i
 vr = ra + γ, the band's outer radius, as (4.40) sets it; a robot inside a gap narrower
 than 2vr (no ring holds it) gets the raw answer.
 
-The straight-path test (seg_d, the rectangle (4.38)–(4.39)) and the segmentation are
-those of the chapter-3 :class:`~hybridnav.perception.scan2d.ScanPerception`, on the raw
-returns: a straight path that misses every scanned point by ra is free for the real
-robot even where the ring would have filled a gap.
+The segmentation is that of the chapter-3
+:class:`~hybridnav.perception.scan2d.ScanPerception`.  The straight-path test (seg_d,
+the rectangle (4.38)–(4.39)) is on the raw returns **and on the arc Y** of a wedged
+ring: Algorithm 4 adds Y to the obstacle boundary, and a path that crosses it is
+blocked.  (A test on the raw returns alone lets move-to-target carry the robot into a
+gap the ring has filled, where its distance to the reshaped boundary falls below ra
+before the landing region is met — measured: a landing at d = 0.22 < ra = 0.3 and a
+grazing run at σ = 10 mm on a generated world.)
 """
 
 from __future__ import annotations
@@ -438,6 +442,65 @@ def _ring_center_kernel(
     return (cx, cy, 2, 2)
 
 
+@njit(cache=True)
+def _arc_segment_distance(
+    ranges: NDArray[np.float64],
+    angle_min: float,
+    inc: float,
+    rmin: float,
+    rmax: float,
+    x1: float,
+    x2: float,
+    heading: float,
+    cx: float,
+    cy: float,
+    vr: float,
+    tol: float,
+) -> float:
+    """d(Ls(x, 0), Y): the distance from the straight path [x, 0] to the arc Y (4.41) of
+    the wedged ring ∂B_vr(c), the smallest arc of the ring that holds every contact (the
+    returns within ``tol`` of the ring), sampled every ≤ 0.5° (error ≤ vr(1 − cos 0.25°)
+    ≈ 1e-5·vr).  inf when fewer than two contacts are found."""
+    n = ranges.shape[0]
+    ang = np.empty(n)
+    m = 0
+    for i in range(n):
+        r = ranges[i]
+        if not (math.isfinite(r) and rmin <= r <= rmax):
+            continue
+        th = angle_min + i * inc + heading
+        qx = x1 + r * math.cos(th) - cx
+        qy = x2 + r * math.sin(th) - cy
+        if abs(math.hypot(qx, qy) - vr) <= tol:
+            ang[m] = math.atan2(qy, qx)
+            m += 1
+    if m < 2:
+        return math.inf
+    a = np.sort(ang[:m])
+    gap = a[0] + _TWO_PI - a[m - 1]
+    start = a[0]
+    for k in range(1, m):
+        g = a[k] - a[k - 1]
+        if g > gap:
+            gap = g
+            start = a[k]
+    span = _TWO_PI - gap
+    steps = max(2, math.ceil(span / (0.5 * math.pi / 180.0)) + 1)
+    sx = -x1
+    sy = -x2
+    ll = sx * sx + sy * sy
+    best = math.inf
+    for k in range(steps):
+        t = start + span * k / (steps - 1)
+        px = cx + vr * math.cos(t) - x1
+        py = cy + vr * math.sin(t) - x2
+        u = 0.0 if ll == 0.0 else min(1.0, max(0.0, (px * sx + py * sy) / ll))
+        d = math.hypot(px - u * sx, py - u * sy)
+        if d < best:
+            best = d
+    return best
+
+
 def ring_center(
     scan: LaserScan,
     x: NDArray[np.float64],
@@ -512,4 +575,21 @@ class RingScanPerception(ScanPerception):
         s = vr / t
         px = cx + (x1 - cx) * s
         py = cy + (x2 - cy) * s
-        return Observation(vr - t, raw.k, px, py, contacts, raw.seg_d)
+        seg_d = min(
+            raw.seg_d,
+            _arc_segment_distance(
+                np.ascontiguousarray(ranges, dtype=np.float64),
+                scan.angle_min,
+                scan.angle_increment,
+                scan.range_min,
+                scan.range_max,
+                x1,
+                x2,
+                float(heading),
+                cx,
+                cy,
+                vr,
+                max(self.tie, 1e-3 * vr),
+            ),
+        )
+        return Observation(vr - t, raw.k, px, py, contacts, seg_d)

@@ -151,6 +151,36 @@ def _segment_core(
     return nseg, istar, dmin
 
 
+@njit(cache=True)
+def _smooth_kernel(
+    r: NDArray[np.float64], w: int, full: bool, rmin: float, rmax: float, gap: float
+) -> NDArray[np.float64]:
+    """:meth:`ScanPerception.smoothed` in one pass: each valid range becomes the mean of
+    the valid ranges among its w neighbours (circular when ``full``) within ``gap`` of
+    it; beams without a return keep their value."""
+    n = r.shape[0]
+    h = w // 2
+    out = r.copy()
+    for i in range(n):
+        ri = r[i]
+        if not (math.isfinite(ri) and rmin <= ri <= rmax):
+            continue
+        total = 0.0
+        count = 0
+        for k in range(i - h, i + h + 1):
+            if k < 0 or k >= n:
+                if not full:
+                    continue
+                k %= n
+            rk = r[k]
+            if math.isfinite(rk) and rmin <= rk <= rmax and abs(rk - ri) <= gap:
+                total += rk
+                count += 1
+        if count > 0:
+            out[i] = total / count
+    return out
+
+
 @njit(types.Tuple((_I, _I, _F))(_RO1, _F, _F, _F, _F, _B, _I1D, _I1D), cache=True)
 def _segment_kernel(
     ranges: NDArray[np.float64],
@@ -478,24 +508,15 @@ class ScanPerception:
         w = self.smoothing_beams
         if w == 1 or len(r) < w:
             return r
-        h = w // 2
-        if is_full_circle(scan):
-            padded = np.concatenate([r[-h:], r, r[:h]])
-        else:
-            padded = np.concatenate([np.full(h, np.nan), r, np.full(h, np.nan)])
-        win = np.lib.stride_tricks.sliding_window_view(padded, w)
-        with np.errstate(invalid="ignore"):
-            ok = (
-                np.isfinite(win)
-                & (win >= scan.range_min)
-                & (win <= scan.range_max)
-                & (np.abs(win - r[:, None]) <= self.gap)
-            )
-        total = np.where(ok, win, 0.0).sum(axis=1)
-        count = ok.sum(axis=1)
-        valid = scan.valid
-        out = np.where(valid & (count > 0), total / np.maximum(count, 1), r)
-        return np.asarray(out, dtype=np.float64)
+        out: NDArray[np.float64] = _smooth_kernel(
+            np.ascontiguousarray(r, dtype=np.float64),
+            int(w),
+            bool(is_full_circle(scan)),
+            float(scan.range_min),
+            float(scan.range_max),
+            float(self.gap),
+        )
+        return out
 
     @property
     def ra(self) -> float:

@@ -1,16 +1,18 @@
 # Chapter 4, third simulation (Fig. 4.19 of the thesis), sensor-based: two non-convex
 # obstacles O1 (a Γ) and O2 (an L) whose corners face each other across a gap of 1.84 m
 # — narrower than 2α = 2 but not fused by the reshaping, so O^M_W has two components
-# closer than 2α and Assumption 4.2 fails (between them a point has two closest points;
-# a map-based run of this world is refused).  As in the thesis the robot (r = 0.3 m)
-# starts at (-6, 3) and senses with a 360° LiDAR, Rs = 3 m, 1° between beams; the
-# virtual ring (§4.6) keeps its projection unique while it crosses the gap in
-# obstacle-avoidance mode.  The geometry is thesis-like, not the thesis's.
+# closer than 2α and Assumption 4.2 fails (between them a point has two closest points).
+# A map-based run of this world is refused (Lemma 4.1 needs Assumption 4.2); from a
+# LiDAR it is accepted (`require_assumption_4_2` defaults to false with lidar sensing):
+# the virtual ring of §4.6.2 keeps the projection unique.  As in the thesis the robot
+# (r = 0.3 m) starts at (-6, 3) and senses with a 360° LiDAR, Rs = 3 m, 1° between
+# beams, and passes the pair in obstacle-avoidance mode.  The geometry is thesis-like,
+# not the thesis's.
 name: fig4-19
 description: >-
   Fig. 4.19 (LiDAR, Rs = 3 m, 1°): a robot of radius 0.3 m from (-6, 3) between two
   non-convex obstacles closer than 2α = 2 that the reshaping does not fuse (Assumption
-  4.2 fails); the virtual ring carries it across the gap.
+  4.2 fails, so only the sensor-based controller accepts the world).
 dimension: 2
 target: [0.0, 0.0]
 robot:
