@@ -64,8 +64,6 @@ def test_reproduce_chapter5_fig5_3(tmp_path: Path) -> None:
 
 # -- chapter 4 --------------------------------------------------------------------------------
 
-CHAPTER4 = ["fig4-16-map", "fig4-7-map", "fig4-8-map", "fig4-18-map", "u-trap"]
-
 
 def test_chapter4_names_the_thesis_figures() -> None:
     from hybridnav.reproduce_ch4 import EXTRA_FIGURES
@@ -75,7 +73,10 @@ def test_chapter4_names_the_thesis_figures() -> None:
         ("4.5, 4.16, 4.17", "fig4-16-map"),
         ("4.7", "fig4-7-map"),
         ("4.8, 4.11", "fig4-8-map"),
+        ("4.16, 4.17 (LiDAR)", "fig4-16"),
         ("4.18", "fig4-18-map"),
+        ("4.18 (LiDAR)", "fig4-18"),
+        ("4.19", "fig4-19"),
         ("U-trap", "u-trap"),
     ]
     assert [j.extras for j in jobs] == [
@@ -83,12 +84,19 @@ def test_chapter4_names_the_thesis_figures() -> None:
         ("virtual_ring",),
         (),
         (),
+        (),
+        (),
+        (),
         ("apf_comparison",),
     ]
     for j in jobs:
         assert set(j.extras) <= set(EXTRA_FIGURES)
         sc = load_scenario(j.scenario)
-        assert sc.controller_type == "hybrid_nonconvex_2d" and sc.sensing.type == "map"
+        assert sc.controller_type == "hybrid_nonconvex_2d"
+        # the LiDAR versions are marked so in the figure name, the map-based ones not
+        assert (sc.sensing.type == "lidar") == (
+            "(LiDAR)" in j.figure or j.scenario == "fig4-19"
+        ), j.scenario
     # the other chapters keep their jobs and no extras
     assert all(not j.extras for c in ("chapter3", "chapter5") for j in CHAPTERS[c])
 

@@ -87,19 +87,33 @@ def _violator(
     n: int,
     lim2: float,
     hint: int,
+    start: int,
 ) -> int:
-    """Index of a point closer than √lim2 to (cx, cy), −1 if none; ``hint`` (the last
-    violator found) is tried first, since neighbouring candidates share violators."""
+    """Index of a point closer than √lim2 to (cx, cy), −1 if none.  ``hint`` (the last
+    violator found) is tried first, since neighbouring candidates share violators; then
+    the points outwards from index ``start`` (the return the candidate was built from:
+    consecutive returns are neighbours on the boundary, so a violator is usually near)."""
     if 0 <= hint < n:
         dx = cx - qx[hint]
         dy = cy - qy[hint]
         if dx * dx + dy * dy < lim2:
             return hint
-    for k in range(n):
-        dx = cx - qx[k]
-        dy = cy - qy[k]
-        if dx * dx + dy * dy < lim2:
-            return k
+    s0 = min(max(hint if hint >= 0 else start, 0), n - 1)
+    for off in range(n):
+        k = s0 + off
+        if k < n:
+            dx = cx - qx[k]
+            dy = cy - qy[k]
+            if dx * dx + dy * dy < lim2:
+                return k
+        k = s0 - off - 1
+        if k >= 0:
+            dx = cx - qx[k]
+            dy = cy - qy[k]
+            if dx * dx + dy * dy < lim2:
+                return k
+        if s0 + off >= n and s0 - off - 1 < 0:
+            break
     return -1
 
 
@@ -369,30 +383,46 @@ def _ring_center_kernel(
     cxs = np.empty(2 * m)
     cys = np.empty(2 * m)
     cts = np.empty(2 * m)
+    cks = np.empty(2 * m, dtype=np.int64)
     nc = 0
     for k in range(m):
         cxs[nc] = qx[k] + vr * (x1 - qx[k]) / qr[k]
         cys[nc] = qy[k] + vr * (x2 - qy[k]) / qr[k]
         cts[nc] = abs(vr - qr[k])
+        cks[nc] = k
         nc += 1
         ok, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
         if ok:
             cxs[nc] = qx[k] + vr * nx
             cys[nc] = qy[k] + vr * ny
             cts[nc] = math.hypot(cxs[nc] - x1, cys[nc] - x2)
+            cks[nc] = k
             nc += 1
     best = math.inf
     bx = math.nan
     by = math.nan
     hint = 0
     for ci in np.argsort(cts[:nc]):  # nearest first: the first admissible one is the bound
-        hint = _violator(cxs[ci], cys[ci], qx, qy, m, lim2, hint)
+        hint = _violator(cxs[ci], cys[ci], qx, qy, m, lim2, hint, cks[ci])
         if hint < 0:
             best = cts[ci]
             bx = cxs[ci]
             by = cys[ci]
             hint = 0
             break
+    # Only returns within best + vr of x can touch or cut a centre nearer than best:
+    # keep those for the exact stages (in a corner, about half of them).
+    if best < math.inf:
+        reach = best + vr + tol
+        keep = 0
+        for k in range(m):
+            if qr[k] < reach:
+                qx[keep] = qx[k]
+                qy[keep] = qy[k]
+                qr[keep] = qr[k]
+                qi[keep] = qi[k]
+                keep += 1
+        m = keep
     # 1b) Where the scanned boundary ends or turns sharply (a convex corner, the edge
     # of a gap) a circle keeps a long uncovered arc that the offset points miss: its
     # nearest uncovered point exactly.
@@ -429,7 +459,7 @@ def _ring_center_kernel(
                 t = math.hypot(px - x1, py - x2)
                 if t >= best or math.hypot(px - cbx, py - cby) > 2.0 * _REFINE_RADIUS:
                     continue
-                hint = _violator(px, py, qx, qy, m, lim2, hint)
+                hint = _violator(px, py, qx, qy, m, lim2, hint, i)
                 if hint < 0:
                     best = t
                     bx = px
