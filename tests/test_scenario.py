@@ -365,7 +365,7 @@ RULES: list[tuple[str, Any, str, str]] = [
     ("robot.radius", ..., "robot.radius", "missing"),
     ("robot.starts", [[-10, 0]], "robot", "not both"),
     ("robot.start", ..., "robot", "start"),
-    ("robot.model", "unicycle", "robot.model", "not available yet"),
+    ("robot.kappa_nu", 1.0, "robot.kappa_nu", "unicycle only"),
     ("robot.model", "tank", "robot.model", "single_integrator"),
     ("robot.max_turn_rate", 2.0, "robot.max_turn_rate", "unicycle only"),
     ("robot.max_speed", 0.0, "robot.max_speed", "greater than 0"),
@@ -578,6 +578,10 @@ def test_every_schema_key_is_documented() -> None:
         mod.ControllerModel,
         mod.Convex2DKeys,
         mod.Convex3DKeys,
+        mod.Nonconvex2DKeys,
+        mod.APFKeys,
+        mod.NavigationFunctionKeys,
+        mod.SeparatingHyperplaneKeys,
         mod.SensingModel,
         mod.SimulationModel,
     ]
@@ -586,3 +590,14 @@ def test_every_schema_key_is_documented() -> None:
             assert f"`{key}`" in doc or f"{key}:" in doc, f"{model.__name__}.{key}"
     for ctype in mod.CONTROLLER_TYPES:
         assert f"`{ctype}`" in doc
+
+
+def test_every_shipped_scenario_is_listed_in_the_docs() -> None:
+    from hybridnav.scenario import list_scenarios
+
+    doc = (Path(__file__).parents[1] / "docs" / "scenario-format.md").read_text(encoding="utf-8")
+    table = doc[doc.index("## Shipped scenarios") : doc.index("## Top level")]
+    names = [name for name, _ in list_scenarios()]
+    assert len(names) > 20
+    for name in names:
+        assert f"`{name}`" in table, name

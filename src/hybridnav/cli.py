@@ -1,4 +1,5 @@
-"""The ``hybridnav`` command line: ``run``, ``check``, ``list``, ``reproduce``, ``campaign``.
+"""The ``hybridnav`` command line: ``run``, ``check``, ``list``, ``reproduce``, ``campaign``,
+``sim``.
 
 Exit statuses (INTERFACE.md): 0 every run reached the target without collision; 1 the
 scenario ran and some run did not; 2 the input or the call was invalid, with a one-line
@@ -209,6 +210,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out_dir = Path(args.out) if args.out is not None else None
     if out_dir is not None:  # fail before the runs, not after them
         out_dir.mkdir(parents=True, exist_ok=True)
+    mcap_path = _mcap_target(args.mcap, scenario) if args.mcap is not None else None
     show_bar = not args.quiet and not (args.json and not sys.stderr.isatty())
     progress = _Progress(show_bar, scenario.name)
     try:
@@ -235,7 +237,32 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 _write_animation(scenario, result, out_dir, log)
         except BrokenPipeError:
             _silence_stdout()
+    if mcap_path is not None:
+        from hybridnav.log.from_run import write_scenario_mcap
+
+        write_scenario_mcap(mcap_path, scenario, result)
+        print(f"wrote {mcap_path}", file=sys.stderr if args.json else sys.stdout, flush=True)
     return status
+
+
+def _mcap_target(path: str, scenario: Scenario) -> Path:
+    """``--mcap FILE``: checked before the runs (2D only, the ``log`` extra installed)."""
+    if scenario.dimension != 2:
+        raise HybridnavError(
+            f"--mcap: MCAP logs are written for 2D scenarios, not {scenario.dimension}D"
+        )
+    from hybridnav.log.mcap_log import require_log_extra
+
+    try:
+        require_log_extra()
+    except ImportError as e:
+        raise HybridnavError(f"--mcap: {e}") from None
+    target = Path(path)
+    if not target.parent.is_dir():
+        raise HybridnavError(
+            f"--mcap: no directory {str(target.parent)!r} to write {target.name!r} into"
+        )
+    return target
 
 
 def _write_animation(scenario: Scenario, result: Any, out_dir: Path, log: IO[str]) -> None:
@@ -405,6 +432,88 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_sim(args: argparse.Namespace) -> int:
+    from hybridnav.sim import require_mujoco
+
+    require_mujoco()  # refuse before loading anything when the sim extra is missing
+    from hybridnav.sim.runner import check_runnable, physics_config, run_physics_scenario
+
+    scenario = _load(args.scenario)
+    check_runnable(scenario, args.scenario)
+    mcap_path = _mcap_target(args.mcap, scenario) if args.mcap is not None else None
+    if args.video and args.out is None:
+        raise HybridnavError("--video: needs --out DIR to write the video into")
+    if args.video:
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:  # refuse before the run, not after it
+            raise HybridnavError(
+                "--video: needs imageio-ffmpeg (pip install 'hybridnav[anim]')"
+            ) from None
+    out_dir = Path(args.out) if args.out is not None else None
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        config = physics_config(scenario, timestep=args.timestep)
+    except ValueError as e:
+        raise HybridnavError(f"--timestep: {e}") from None
+    show_bar = not args.quiet and not (args.json and not sys.stderr.isatty())
+    progress = _Progress(show_bar, scenario.name)
+    try:
+        try:
+            result = run_physics_scenario(scenario, config, progress=progress)
+        finally:
+            progress.close()
+    except ParameterError as e:
+        raise _as_scenario_error(e, args.scenario) from None
+    result_json = result.to_json_dict()
+    try:
+        if args.json:
+            _dump_json(result_json, sys.stdout)
+        else:
+            print(_sim_summary(result_json), flush=True)
+    except BrokenPipeError:
+        _silence_stdout()
+    if out_dir is not None:
+        from hybridnav.viz.sim_snapshots import write_physics_figures
+
+        log = sys.stderr if args.json else sys.stdout
+        for p in write_physics_figures(scenario, result, out_dir, video=args.video):
+            print(f"wrote {p}", file=log)
+    if mcap_path is not None:
+        from hybridnav.log.from_run import write_physics_mcap
+
+        write_physics_mcap(mcap_path, scenario, result)
+        print(f"wrote {mcap_path}", file=sys.stderr if args.json else sys.stdout, flush=True)
+    return EXIT_OK if result.all_ok else EXIT_FAILED_RUN
+
+
+def _sim_summary(result_json: Mapping[str, Any]) -> str:
+    """The table of ``hybridnav sim``: one row per start, then one line for all."""
+    runs = list(result_json.get("runs", []))
+    headers = ["#", "start", "status", "time [s]", "contacts", "min clearance [m]", "path [m]"]
+    rows = [
+        [
+            str(i),
+            _fmt(r.get("start"), 4),
+            str(r.get("status")),
+            _fmt(r.get("time"), 5),
+            _fmt(r.get("contacts")),
+            _fmt(r.get("min_clearance"), 4),
+            _fmt(r.get("path_length"), 5),
+        ]
+        for i, r in enumerate(runs)
+    ]
+    right = [True, False, False, True, True, True, True]
+    reached = sum(1 for r in runs if r.get("reached"))
+    tail = (
+        f"{result_json.get('scenario')} (physics): {reached}/{len(runs)} reached the target, "
+        f"{result_json.get('contacts')} contacts, "
+        f"min clearance {_fmt(result_json.get('min_clearance'), 4)} m"
+    )
+    return _table(headers, rows, right) + "\n" + tail
+
+
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from hybridnav.campaign.command import campaign_command
 
@@ -461,6 +570,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --out: also write an animation of the runs (MP4 with imageio-ffmpeg, "
         "else GIF), with the LiDAR beams for a LiDAR scenario",
     )
+    p_run.add_argument(
+        "--mcap",
+        metavar="FILE",
+        help="also write the runs to FILE as an MCAP log (2D; the 'log' extra): LaserScan "
+        "(synthesised from the world), Odometry, TF, Twist and the controller's state, "
+        "ROS 2 CDR, for Foxglove or rosbags",
+    )
     p_run.set_defaults(func=_cmd_run)
 
     p_rep = sub.add_parser(
@@ -469,7 +585,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run every shipped scenario of a thesis chapter and write its figures "
         "into DIR/<scenario>/, with DIR/index.json naming the thesis figure of each file.",
     )
-    p_rep.add_argument("chapter", metavar="CHAPTER", help="chapter3 or chapter5")
+    p_rep.add_argument(
+        "chapter", metavar="CHAPTER", help="chapter3, chapter4, chapter5 or comparison"
+    )
     p_rep.add_argument("--out", metavar="DIR", required=True, help="where to write")
     p_rep.add_argument("--animate", action="store_true", help="also write animations")
     p_rep.add_argument(
@@ -529,6 +647,36 @@ def build_parser() -> argparse.ArgumentParser:
     p_camp.add_argument("--json", action="store_true", help="print the summary as JSON")
     p_camp.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no log")
     p_camp.set_defaults(func=_cmd_campaign)
+
+    p_sim = sub.add_parser(
+        "sim",
+        help="run a scenario in the physics simulation (MuJoCo, the 'sim' extra)",
+        description="Run every start of a 2D scenario (robot.model: unicycle, sensing.type: "
+        "lidar) in the MuJoCo physics simulation with a Turtlebot3-Burger-like robot, the "
+        "controller in the loop at the LiDAR rate (simulation.control_rate, default 5 Hz), "
+        "and report the contacts the physics engine saw.  Exit status 1: some run did not "
+        "reach the target or touched an obstacle.",
+    )
+    p_sim.add_argument("scenario", metavar="FILE", help=scen_help)
+    p_sim.add_argument(
+        "--out", metavar="DIR", help="write the trajectory figure and the snapshots (PNG) into DIR"
+    )
+    p_sim.add_argument(
+        "--video", action="store_true", help="with --out: also write an MP4 of each run"
+    )
+    p_sim.add_argument(
+        "--timestep", type=float, default=0.005, metavar="S", help="physics step (default 0.005)"
+    )
+    p_sim.add_argument(
+        "--mcap",
+        metavar="FILE",
+        help="also write the runs to FILE as an MCAP log (the 'log' extra): the LaserScans "
+        "the controller read, Odometry, TF, Twist and the controller's state, ROS 2 CDR, "
+        "for Foxglove or rosbags",
+    )
+    p_sim.add_argument("--json", action="store_true", help="print one JSON object")
+    p_sim.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p_sim.set_defaults(func=_cmd_sim)
     return parser
 
 

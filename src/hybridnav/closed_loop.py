@@ -7,6 +7,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from hybridnav.control.unicycle import observe_at
 from hybridnav.perception.base import Perception
 from hybridnav.robots import SingleIntegrator
 
@@ -72,3 +73,56 @@ class ClosedLoop:
 
     def mode(self, q: Any) -> int:
         return self.controller.mode(q)
+
+
+class UnicycleClosedLoop:
+    """The closed loop of a unicycle (4.43), a 2D hybrid controller and a perception.
+
+    The state is the pose (x1, x2, θ).  The controller's sets and jump map are evaluated at
+    the position x = pose[:2]; the flow map is (4.43) with (ν, ω) from
+    :class:`~hybridnav.control.unicycle.UnicycleController` (u_mod and (4.47)–(4.48)),
+    saturated by the plant.  A perception whose ``observe`` takes a ``heading`` (the
+    simulated LiDAR) is asked with the robot's heading, so the beams turn with it.
+    """
+
+    def __init__(self, controller: Any, perception: Perception, plant: Any) -> None:
+        self.controller = controller
+        """A :class:`~hybridnav.control.unicycle.UnicycleController`."""
+        self.perception = perception
+        self.plant = plant
+        """A :class:`~hybridnav.robots.Unicycle`."""
+        self._inner = controller.controller
+        self._key: tuple[float, ...] | None = None
+        self._obs: Any = None
+
+    def observe(self, pose: Vec) -> Any:
+        """The perception's observation at pose[:2] (cached for the last pose)."""
+        key = tuple(pose.tolist())
+        if key != self._key or self._obs is None:
+            self._obs = observe_at(self.perception, pose)  # type: ignore[arg-type]
+            self._key = key
+        return self._obs
+
+    def control(self, pose: Vec, q: Any) -> Vec:
+        """(ν, ω) at a tick (saturated by the plant)."""
+        return self.plant.saturate(self.controller.command(pose, q, self.observe(pose)))
+
+    def flow_map(self, pose: Vec, q: Any) -> Vec:
+        """(ẋ1, ẋ2, θ̇) of (4.43) under the controller's (ν, ω)."""
+        return self.plant.rhs(pose, self.control(pose, q))
+
+    def plant_rhs(self, pose: Vec, u: Vec) -> Vec:
+        """(4.43) for held inputs u = (ν, ω)."""
+        return self.plant.rhs(pose, u)
+
+    def in_flow_set(self, pose: Vec, q: Any) -> bool:
+        return bool(self._inner.in_flow_set(pose[:2], q, self.observe(pose)))
+
+    def in_jump_set(self, pose: Vec, q: Any) -> bool:
+        return bool(self._inner.in_jump_set(pose[:2], q, self.observe(pose)))
+
+    def jump_map(self, pose: Vec, q: Any) -> Any:
+        return self._inner.jump(pose[:2], q, self.observe(pose))
+
+    def mode(self, q: Any) -> int:
+        return int(self._inner.mode(q))

@@ -230,6 +230,110 @@ def run_family_start(
     )
 
 
+def run_unicycle_start(
+    fam: ControllerFamily,
+    world: World,
+    params: Any,
+    start: Sequence[float],
+    *,
+    heading: float = 0.0,
+    unicycle: Any = None,
+    t_max: float = 600.0,
+    dt: float = 0.01,
+    goal_tolerance: float = 0.05,
+    perception: Perception | None = None,
+    offset: Sequence[float] | None = None,
+    progress: Callable[[float], None] | None = None,
+    control_rate: float | None = None,
+    stall_window: float | None = DEFAULT_STALL_WINDOW,
+    stall_distance: float = DEFAULT_STALL_DISTANCE,
+) -> RunResult:
+    """:func:`run_family_start` for a unicycle (4.43) driven by a chapter-3 or chapter-4
+    2D controller through :class:`~hybridnav.control.unicycle.UnicycleController`.
+
+    The simulated state is the pose (x1, x2, θ) from (start, ``heading``) with either time
+    model; ``unicycle`` is the :class:`~hybridnav.control.unicycle.UnicycleParams` (default:
+    Turtlebot3 Burger).  The returned arc keeps x two-dimensional (the position, for
+    every plot and metric); θ, wrapped to [−π, π), is in ``arc.heading`` and ``arc.u``
+    holds the inputs (ν, ω).  Collision is judged on the true world at the position.
+    """
+    from hybridnav.closed_loop import UnicycleClosedLoop
+    from hybridnav.control.unicycle import UnicycleController, UnicycleParams
+    from hybridnav.robots import Unicycle
+
+    wall0 = time.perf_counter()
+    up = unicycle if unicycle is not None else UnicycleParams()
+    ctrl = UnicycleController(fam.make_controller(params), up)
+    if perception is None:
+        perception = (
+            fam.map_perception(world, params)
+            if fam.map_perception is not None
+            else MapPerception(world)
+        )
+    system = UnicycleClosedLoop(ctrl, perception, Unicycle(up.max_speed, up.max_turn_rate))
+    clearance_at = world.scene.clearance
+    r = params.r
+
+    def monitor(pose: np.ndarray) -> tuple[float, str | None]:
+        x1 = float(pose[0])
+        x2 = float(pose[1])
+        c = clearance_at(x1, x2) - r
+        if c < 0.0:
+            return c, "collision"
+        if math.hypot(x1, x2) <= goal_tolerance:
+            return c, "reached"
+        return c, None
+
+    p0 = np.array([float(start[0]), float(start[1]), float(heading)])
+    cfg = fam.solver_config(params, t_max, dt)
+    if control_rate is not None:
+        cfg = replace(cfg, control_period=1.0 / control_rate)
+    cfg = replace(
+        cfg,
+        stall_window=stall_window,
+        stall_distance=stall_distance,
+        stall_radius=max(goal_tolerance, 2.0 * stall_distance),
+    )
+    sol = simulate(system, p0, ctrl.initial_state(p0), cfg, monitor, progress)
+    arc = _unicycle_arc(sol.arc, sampled=control_rate is not None)
+    x0 = p0[:2]
+    off = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)
+    return RunResult(
+        start=tuple(float(a + b) for a, b in zip(x0, off, strict=True)),
+        status=sol.status,
+        final_distance=final_distance(arc),
+        min_clearance=min_clearance(arc),
+        time=float(arc.t[-1]),
+        jumps=len(arc.jumps),
+        path_length=arc.path_length,
+        steps=sol.steps,
+        wall_time_s=time.perf_counter() - wall0,
+        arc=arc,
+        params=params,
+        neither_events=sol.neither_events,
+    )
+
+
+def _unicycle_arc(arc: HybridArc, sampled: bool) -> HybridArc:
+    """The solver's pose arc as a 2D arc: x the position, θ in ``heading``, u = (ν, ω)
+    (the continuous model records the flow (ν cos θ, ν sin θ, ω); ν ≥ 0 is its speed)."""
+    from hybridnav.hybrid.arc import JumpEvent
+
+    pose = arc.x
+    theta = np.mod(pose[:, 2] + math.pi, 2.0 * math.pi) - math.pi
+    if sampled:
+        u = arc.u
+    else:
+        u = np.column_stack((np.hypot(arc.u[:, 0], arc.u[:, 1]), arc.u[:, 2]))
+    jumps = tuple(
+        JumpEvent(e.index, e.t, e.j, np.asarray(e.x[:2]).copy(), e.q_before, e.q_after)
+        for e in arc.jumps
+    )
+    return replace(
+        arc, x=np.ascontiguousarray(pose[:, :2]), u=u, jumps=jumps, heading=theta
+    )
+
+
 def smoothing_beams(sensing: Any) -> int:
     """The scan smoothing a sensing spec asks for: its ``smoothing_beams`` if given,
     else 5 beams with range noise and none without (see ScanPerception.smoothing_beams)."""
@@ -327,6 +431,29 @@ def run_scenario(
             if progress is not None:
                 progress(i + min(t / sim.t_max, 1.0), float(n))
 
+        if scenario.model == "unicycle":
+            runs.append(
+                run_unicycle_start(
+                    fam,
+                    scenario.world,
+                    params,
+                    x0,
+                    heading=scenario.heading,
+                    unicycle=scenario.unicycle,
+                    t_max=sim.t_max,
+                    dt=sim.dt,
+                    goal_tolerance=sim.goal_tolerance,
+                    offset=scenario.target,
+                    progress=report,
+                    perception=perception_for(scenario, params, i),
+                    control_rate=sim.control_rate,
+                    stall_window=sim.stall_window,
+                    stall_distance=sim.stall_distance,
+                )
+            )
+            if progress is not None:
+                progress(float(i + 1), float(n))
+            continue
         runs.append(
             run_family_start(
                 fam,

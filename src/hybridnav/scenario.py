@@ -81,7 +81,7 @@ AVAILABLE_CONTROLLERS = FAMILY_NAMES
 AVAILABLE_SENSING = frozenset({"map", "lidar"})
 """The sensing types this version can run."""
 
-AVAILABLE_MODELS = frozenset({"single_integrator"})
+AVAILABLE_MODELS = frozenset({"single_integrator", "unicycle"})
 """The robot models this version can run."""
 
 SAMPLED_DATA_AVAILABLE = True
@@ -227,6 +227,19 @@ class RobotModel(_Model):
     heading_deg: Number | None = None
     max_speed: Positive | None = None
     max_turn_rate: Positive | None = None
+    kappa_nu: Positive | None = None
+    """unicycle only (an addition): κν of (4.47)."""
+    kappa_omega: Positive | None = None
+    """unicycle only (an addition): κω of (4.48)."""
+    n: Annotated[int, Field(ge=1)] | None = None
+    """unicycle only (an addition): the exponent n of cos^{2n}((θ − θd)/2) in (4.47)."""
+
+
+UNICYCLE_CONTROLLERS = ("hybrid_convex_2d", "hybrid_nonconvex_2d")
+"""The controller types a ``model: unicycle`` robot can run (§4.7.1)."""
+
+UNICYCLE_KEYS = ("heading_deg", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
+"""The robot keys that apply to ``model: unicycle`` only."""
 
 
 class ControllerModel(_Model):
@@ -272,6 +285,7 @@ class Nonconvex2DKeys(_Model):
     gamma: Positive | None = None
     gamma_s: Positive | None = None
     beta: Positive | None = None
+    require_assumption_4_2: bool | None = None
     kappa_s: Positive | None = None
     kappa_r: Positive | None = None
     epsilon: Positive | None = None
@@ -456,6 +470,11 @@ class Scenario:
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
     source: Path | None = None
     description: str = ""
+    heading: float = 0.0
+    """model: unicycle: the initial heading θ(0) in radians (from ``heading_deg``)."""
+    unicycle: Any = None
+    """model: unicycle: the :class:`~hybridnav.control.unicycle.UnicycleParams`
+    (ν_max = ``max_speed``, ω_max = ``max_turn_rate``, κν, κω, n); None otherwise."""
 
     @property
     def starts_centered(self) -> tuple[tuple[float, ...], ...]:
@@ -857,7 +876,7 @@ def _robot(doc: ScenarioFile, chk: _Checker) -> tuple[tuple[float, ...], ...]:
             f"(available: {', '.join(sorted(AVAILABLE_MODELS))})",
         )
     if robot.model != "unicycle":
-        for key in ("heading_deg", "max_turn_rate"):
+        for key in UNICYCLE_KEYS:
             if getattr(robot, key) is not None:
                 raise chk.error(
                     ("robot", key), f"applies to model: unicycle only (model is {robot.model})"
@@ -1066,6 +1085,7 @@ def _controller_check(
     sensing: SensingSpec,
     simulation: SimulationSpec,
     max_speed: float | None,
+    unicycle: Any = None,
 ) -> float:
     """Run the controller's parameter rules for every start (and, for the sampled-data
     model, the control-period rule of SPEC §5); returns the rs used."""
@@ -1091,6 +1111,10 @@ def _controller_check(
                 )
             if sensing.range is not None and fam.sensing_check is not None:
                 fam.sensing_check(p, sensing.range)
+            if unicycle is not None:
+                from hybridnav.control.unicycle import unicycle_check
+
+                unicycle_check(p, unicycle, simulation.control_rate)
         except ParameterError as e:
             err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
             err.line = _line_of(chk.node, _key_loc(err.key))
@@ -1140,6 +1164,8 @@ def _scenario(
     else:
         start_keys = [("robot", "starts", i) for i in range(len(starts))]
     radius = float(doc.robot.radius)
+    unicycle = _unicycle(doc, chk)
+    max_speed = unicycle.max_speed if unicycle is not None else doc.robot.max_speed
     _check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
     rs = _controller_check(
@@ -1153,7 +1179,8 @@ def _scenario(
         chk,
         sensing,
         simulation,
-        doc.robot.max_speed,
+        max_speed,
+        unicycle,
     )
     return Scenario(
         name=doc.name if doc.name is not None else stem,
@@ -1163,7 +1190,7 @@ def _scenario(
         radius=radius,
         starts=starts,
         model=doc.robot.model,
-        max_speed=doc.robot.max_speed,
+        max_speed=max_speed,
         controller_type=doc.controller.type,
         safety_margin=rs,
         controller_params=FrozenMapping(controller_params),
@@ -1171,7 +1198,40 @@ def _scenario(
         simulation=simulation,
         source=source,
         description=(doc.description or "").strip(),
+        heading=math.radians(doc.robot.heading_deg or 0.0),
+        unicycle=unicycle,
     )
+
+
+def _unicycle(doc: ScenarioFile, chk: _Checker) -> Any:
+    """The UnicycleParams of a ``model: unicycle`` robot (Turtlebot3 Burger defaults),
+    or None; refuses a controller that cannot drive one."""
+    robot = doc.robot
+    if robot.model != "unicycle":
+        return None
+    if doc.controller.type not in UNICYCLE_CONTROLLERS:
+        raise chk.error(
+            ("robot", "model"),
+            f"model: unicycle runs with controller.type {' or '.join(UNICYCLE_CONTROLLERS)} "
+            f"(the 2D hybrid controllers, §4.7.1), not {doc.controller.type}",
+        )
+    from hybridnav.control.unicycle import UnicycleParams
+
+    given: dict[str, Any] = {
+        k: v
+        for k, v in (
+            ("max_speed", robot.max_speed),
+            ("max_turn_rate", robot.max_turn_rate),
+            ("kappa_nu", robot.kappa_nu),
+            ("kappa_omega", robot.kappa_omega),
+            ("n", robot.n),
+        )
+        if v is not None
+    }
+    try:
+        return UnicycleParams(**given)
+    except ParameterError as e:  # pragma: no cover - the schema checks the same rules
+        raise chk.error(("robot", e.key), e.rule) from None
 
 
 # --------------------------------------------------------------------------------------

@@ -40,6 +40,9 @@ class HybridArc:
     q: tuple[Any, ...]
     clearance: NDArray[np.float64]
     jumps: tuple[JumpEvent, ...] = field(default=())
+    heading: NDArray[np.float64] | None = None
+    """The heading θ ∈ [−π, π) at each row for a unicycle run (4.43), None otherwise;
+    x stays the 2D position and u holds the inputs (ν, ω) then."""
 
     def __len__(self) -> int:
         return int(self.t.shape[0])

@@ -1,4 +1,5 @@
 # expect: robot.model
+# a unicycle runs with the 2D hybrid controllers only (§4.7.1), not with a baseline
 robot:
   radius: 0.2
   start: [-10.0, 0.0]
@@ -7,5 +8,5 @@ robot:
 obstacles:
   - disk: {center: [-5.0, 0.0], radius: 1.5}
 controller:
-  type: hybrid_convex_2d
+  type: apf
   safety_margin: 0.1

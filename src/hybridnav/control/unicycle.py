@@ -1,0 +1,397 @@
+"""Driving a unicycle (Turtlebot3) with the 2D hybrid controllers (§4.7.1).
+
+The plant is the nonholonomic model (4.43): ẋ1 = ν cos θ, ẋ2 = ν sin θ, θ̇ = ω, with the
+robot's centre x = (x1, x2) (target at the origin), its heading θ, and the inputs ν
+(linear) and ω (angular velocity).  The 2D controllers of chapters 3 and 4 compute a
+velocity u for a point that can move in any direction; this module turns it into (ν, ω).
+
+Where u_mod comes from (the decision this module makes, after §4.7.1):
+
+- **Chapter 4** (:class:`~hybridnav.control.nonconvex2d.HybridNonconvex2D`, the thesis's
+  Turtlebot controller): u_mod is (4.10a) with v(x, m) replaced by the band-keeping field
+  v_d(x, m) of (4.44)–(4.46): u_mod = −κs x in move-to-target (m = 0, unchanged) and
+  u_mod = κr v_d(x, m) in obstacle avoidance (m = ±1).  v_d is computed from the same
+  observation the controller's sets use (Π(x, O^M) and d(x, O^M) of the nearest modified
+  obstacle, or of the virtual ring (4.42) with scan perception).  Following SPEC §2
+  ("Decision" on λ): λ is scaled by η̄ = γ — the band the robot must stay in is ϱ ≤ γ, and
+  γ = α − ra is the thesis's η̄ at its maximum — and clamped to [−1, 1] outside [0, η̄];
+  v_d is normalised (‖v_d‖ = √(λ² + (1 − λ²)²) ∈ [√3/2, 1] otherwise), so ‖u_mod‖ = κr in
+  avoidance as ‖κr v‖ is for the point robot.
+- **Chapter 3** (:class:`~hybridnav.control.convex2d.HybridConvex2D`): the thesis gives no
+  modification; its flow (3.4a) already blends an attractive term in through η(ϱ) (3.8),
+  so u_mod is the controller's own u.
+
+The jump logic is the 2D controller's, evaluated at the position x = pose[:2]: the hybrid
+state q is the controller's discrete state (for chapter 4 (h, m), for chapter 3 (m, k)),
+unchanged by this module.  The velocity mapping (4.47)–(4.48) then gives
+
+    θd = atan2(u_mod),  ν = κν min(‖u_mod‖ cos^{2n}((θ − θd)/2), νmax),
+    ω = −κω ωmax sin(θ − θd).
+
+Two choices the thesis leaves open, made here: (i) ν and ω are finally clamped to
+[0, νmax] and [−ωmax, ωmax] — the formulas stay within them for κν, κω ≤ 1 (the thesis
+uses 1), and the bounds are the robot's, so a larger gain must not exceed them; (ii) the
+text says n > 1 but names (1 + cos(θ − θd))/2 = cos²((θ − θd)/2), i.e. n = 1, as the
+factor; n ≥ 1 is accepted and 1 is the default.  With u_mod = 0 (at the target) θd is
+undefined and (ν, ω) = (0, 0).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hybridnav.errors import ParameterError
+from hybridnav.perception.base import Observation, Perception2D
+
+TURTLEBOT3_BURGER_MAX_SPEED = 0.15
+"""ν_max of the Turtlebot3 Burger (m/s), §4.7.1 and SPEC §2."""
+TURTLEBOT3_BURGER_MAX_TURN_RATE = 2.84
+"""ω_max of the Turtlebot3 Burger (rad/s), §4.7.1 and SPEC §2."""
+TURTLEBOT3_BURGER_RADIUS = 0.105
+"""The Burger's footprint radius r (m)."""
+
+
+def _finite_positive(key: str, value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(key, f"must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0.0):
+        raise ParameterError(key, f"must be a finite number > 0, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class UnicycleParams:
+    """Parameters of the velocity mapping (4.47)–(4.48), validated on construction.
+
+    max_speed: ν_max (m/s); max_turn_rate: ω_max (rad/s); kappa_nu, kappa_omega: κν, κω > 0;
+    n: the integer exponent of cos^{2n}((θ − θd)/2), n ≥ 1.  Defaults: Turtlebot3 Burger
+    limits and the thesis's gains (§4.7.1).
+    """
+
+    max_speed: float = TURTLEBOT3_BURGER_MAX_SPEED
+    max_turn_rate: float = TURTLEBOT3_BURGER_MAX_TURN_RATE
+    kappa_nu: float = 1.0
+    kappa_omega: float = 1.0
+    n: int = 1
+
+    def __post_init__(self) -> None:
+        for key in ("max_speed", "max_turn_rate", "kappa_nu", "kappa_omega"):
+            object.__setattr__(self, key, _finite_positive(key, getattr(self, key)))
+        n = self.n
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ParameterError("n", f"must be an integer ≥ 1 (cos^2n, (4.47)), got {n!r}")
+        object.__setattr__(self, "n", int(n))
+
+
+def band_lambda(rho: float, eta_bar: float) -> float:
+    """λ(ϱ) of (4.46) with η̄ = ``eta_bar``: 1 → 0 on [0, η̄/4], 0 on [η̄/4, 3η̄/4],
+    0 → −1 on [3η̄/4, η̄]; clamped to [−1, 1] outside [0, η̄] (SPEC §2)."""
+    q = 0.25 * eta_bar
+    if rho <= q:
+        return min((q - rho) / q, 1.0)
+    if rho <= 3.0 * q:
+        return 0.0
+    return max((3.0 * q - rho) / q, -1.0)
+
+
+def band_keeping_field(
+    x: Sequence[float] | NDArray[np.float64], obs: Observation, m: int, gamma: float, ra: float
+) -> tuple[float, float]:
+    """v_d(x, m) of (4.44), normalised: [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f(x, m) with
+    f = (x − Π)/‖x − Π‖ (4.45) and λ = λ(ϱ) (4.46), ϱ = d(x, O^M) − ra, η̄ = γ (SPEC §2).
+
+    ``obs`` supplies Π = (obs.px, obs.py) and d = obs.d; ``m`` is ±1.  With λ = 0 this is
+    the rotational vector v(x, m) (4.11).  Returns (0, 0) where f is undefined (x = Π, or
+    no obstacle observed).
+    """
+    if m not in (-1, 1):
+        raise ValueError(f"m must be 1 or -1 (obstacle avoidance), got {m!r}")
+    if not gamma > 0.0:
+        raise ValueError(f"gamma must be > 0, got {gamma!r}")
+    x1 = float(x[0])
+    x2 = float(x[1])
+    n1 = x1 - obs.px
+    n2 = x2 - obs.py
+    nn = math.hypot(n1, n2)
+    if nn == 0.0 or not math.isfinite(nn):
+        return (0.0, 0.0)
+    f1 = n1 / nn
+    f2 = n2 / nn
+    lam = band_lambda(obs.d - ra, gamma)
+    c = m * (1.0 - lam * lam)
+    v1 = lam * f1 + c * f2
+    v2 = -c * f1 + lam * f2
+    s = math.hypot(lam, c)  # ‖[[λ, c], [−c, λ]] f‖ = √(λ² + c²) ‖f‖, ≥ √3/2
+    return (v1 / s, v2 / s)
+
+
+def velocity_mapping(
+    theta: float, u_mod: Sequence[float], params: UnicycleParams
+) -> tuple[float, float]:
+    """(ν, ω) of (4.47)–(4.48) for heading θ and the planar velocity u_mod.
+
+    θd = atan2(u_mod); ν = κν min(‖u_mod‖ cos^{2n}((θ − θd)/2), νmax) ∈ [0, νmax];
+    ω = −κω ωmax sin(θ − θd) ∈ [−ωmax, ωmax] (both clamped to the robot's bounds).
+    """
+    u1 = float(u_mod[0])
+    u2 = float(u_mod[1])
+    speed = math.hypot(u1, u2)
+    if speed == 0.0 or not math.isfinite(speed):
+        return (0.0, 0.0)
+    theta_d = math.atan2(u2, u1)
+    e = float(theta) - theta_d
+    c = math.cos(0.5 * e)
+    c2 = c * c
+    c2n = c2 if params.n == 1 else c2**params.n
+    nu_max = params.max_speed
+    nu = params.kappa_nu * min(speed * c2n, nu_max)
+    w_max = params.max_turn_rate
+    omega = -params.kappa_omega * w_max * math.sin(e)
+    return (min(nu, nu_max), max(-w_max, min(omega, w_max)))
+
+
+def turn_in_depth(
+    params: UnicycleParams, control_rate: float | None = None, speed: float = math.inf
+) -> float:
+    """How far past the landing level ϱ = γs a unicycle can move towards the obstacle.
+
+    At the landing the heading is θd + φ0, φ0 ∈ [0, π] measured from the tangent θd
+    towards the obstacle (φ0 = π/2: head-on; φ0 → π: grazing against the direction of
+    circulation m, which a fixed ``direction`` allows).  The robot turns back by
+    φ̇ = −κω ωmax sin φ (4.48) while moving inwards at ν sin φ, with
+    ν(φ) = κν min(‖u_mod‖ cos^{2n}(φ/2), νmax) (4.47); over the worst turn, φ0 → π,
+
+        D = 1/(κω ωmax) ∫_0^π min(ν(φ), νmax) dφ,
+
+    ‖u_mod‖ = ``speed`` (κr in chapter-4 avoidance; unbounded by default, which gives
+    D = π νmax/(κω ωmax) = 0.166 m for the Burger: with ‖u_mod‖ ≫ νmax the factor
+    cos^{2n} slows the robot only when it is far off course; κr = 1 gives 0.138 m,
+    κr = νmax 0.083 m).  The sampled-data model adds νmax/control_rate (the landing is
+    seen up to one period late).  The band-keeping term λ acts only below ϱ = γ/4 and
+    is left out, so D bounds the overshoot from above.
+    """
+    n = params.n
+    nu_max = params.max_speed
+    k = 256  # Simpson's rule on [0, π]; the integrand is continuous
+    h = math.pi / k
+    acc = 0.0
+    for i in range(k + 1):
+        w = 1.0 if i in (0, k) else (4.0 if i % 2 else 2.0)
+        c2n = math.cos(0.5 * math.pi * i / k) ** (2 * n)
+        nu = params.kappa_nu * min(speed * c2n, nu_max)
+        acc += w * min(nu, nu_max)
+    depth = acc * h / 3.0 / (params.kappa_omega * params.max_turn_rate)
+    if control_rate is not None:
+        depth += nu_max / control_rate
+    return depth
+
+
+@lru_cache(maxsize=64)
+def flat_wall_overshoot(
+    params: UnicycleParams,
+    gamma: float,
+    gamma_s: float,
+    kappa_r: float,
+    control_rate: float | None = None,
+    n_headings: int = 37,
+) -> float:
+    """The lowest ϱ a chapter-4 unicycle reaches after landing on a straight wall.
+
+    The closed loop (4.44)–(4.48) in wall coordinates (ϱ the distance to D_ra, θ the
+    heading from the tangent of circulation): ϱ̇ = ν sin θ, θ̇ = ω, with θd = the angle of
+    v_d = (1 − λ², λ)/‖·‖ (4.44) and (ν, ω) by (4.47)–(4.48) for ‖u_mod‖ = κr.  It starts
+    at the landing, ϱ = γs, with every heading θ = −φ0, φ0 ∈ [0, π] (``n_headings``
+    values; φ0 = π/2 head-on, φ0 → π grazing against the circulation); in the
+    sampled-data model the landing is seen up to one period late (ϱ lower by
+    νmax T sin φ0) and (ν, ω) are held for T.  A wall that curves towards the robot (a
+    concave fillet of M(O_W, α)) turns the level sets away from it by at most
+    1/(α − ra − ϱ) and is not modelled.  Memoised; about 0.1 s per new set of values.
+    """
+    period = None if control_rate is None else 1.0 / control_rate
+    dt = 0.004 if period is None else period / max(1, math.ceil(period / 0.004))
+    t_end = 4.0 * math.pi / (params.kappa_omega * params.max_turn_rate) + 1.0
+    steps = int(t_end / dt)
+    per_tick = 1 if period is None else round(period / dt)
+    lags = (0.0,) if period is None else (0.0, 1.0)
+    lowest = math.inf
+    for i in range(n_headings):
+        phi0 = math.pi * i / (n_headings - 1)
+        for lag in lags:
+            late = 0.0 if period is None else lag * params.max_speed * period
+            rho = gamma_s - late * math.sin(phi0)
+            th = -phi0
+            nu = w = 0.0
+            for k in range(steps):
+                if k % per_tick == 0:
+                    lam = band_lambda(rho, gamma)
+                    c = 1.0 - lam * lam
+                    nu, w = velocity_mapping(th, (kappa_r * c, kappa_r * lam), params)
+                rho += dt * nu * math.sin(th)
+                th += dt * w
+                if rho < lowest:
+                    lowest = rho
+    return lowest
+
+
+def unicycle_check(
+    controller_params: Any, params: UnicycleParams, control_rate: float | None
+) -> None:
+    """Refuse a band too thin for the unicycle's turn at the landing (ParameterError).
+
+    The point robot turns at once when it lands at ϱ = γs; the unicycle overshoots.
+    Chapter 4: the lowest ϱ of :func:`flat_wall_overshoot` (the band-keeping loop on a
+    straight wall, every landing heading) must stay above −rs, so the body stays clear
+    and the safety margin takes the overshoot.  Chapter 3 (no band keeping): the bound
+    γs + rs > :func:`turn_in_depth` with ‖u‖ unbounded.  Neither covers a start inside
+    the band facing the obstacle.
+    """
+    gamma_s = float(controller_params.gamma_s)
+    rs = float(controller_params.rs)
+    rate = "" if control_rate is None else f" at {control_rate:g} Hz"
+    limits = (
+        f"turning at ωmax = {params.max_turn_rate:g} rad/s from ν up to "
+        f"{params.max_speed:g} m/s{rate}"
+    )
+    kappa_r = getattr(controller_params, "kappa_r", None)
+    if kappa_r is not None:
+        low = flat_wall_overshoot(
+            params, float(controller_params.gamma), gamma_s, float(kappa_r), control_rate
+        )
+        if not low > -rs:
+            raise ParameterError(
+                "gamma_s",
+                f"the band is too thin for the unicycle: {limits}, landing at γs = "
+                f"{gamma_s:.4g} on a straight wall it reaches ϱ = {low:.4g} < −rs = "
+                f"{-rs:.4g} (its body would touch the obstacle); raise gamma_s (and gamma, "
+                f"below α − ra), lower kappa_r towards max_speed, or raise control_rate",
+            )
+        return
+    depth = turn_in_depth(params, control_rate)
+    if not gamma_s + rs > depth:
+        raise ParameterError(
+            "gamma_s",
+            f"γs = {gamma_s:.4g} is too thin for the unicycle: {limits} it can move "
+            f"D = {depth:.4g} m past the landing level, so γs + rs must exceed D "
+            f"(choose gamma_s > {depth - rs:.4g}, with gamma above it)",
+        )
+
+
+def _is_nonconvex(controller: Any) -> bool:
+    from hybridnav.control.nonconvex2d import HybridNonconvex2D
+
+    return isinstance(controller, HybridNonconvex2D)
+
+
+def _is_convex(controller: Any) -> bool:
+    from hybridnav.control.convex2d import HybridConvex2D
+
+    return isinstance(controller, HybridConvex2D)
+
+
+class UnicycleController:
+    """A 2D hybrid controller (chapter 3 or 4, map or scan perception) driving a unicycle.
+
+    ``step(pose, q, perception)`` is one control update as a robot runs it: observe at
+    x = pose[:2] (:func:`observe_at`: with the heading if the perception takes one), jump
+    if ξ ∈ J (the 2D controller's sets and jump map), then u_mod (see
+    the module docstring) and (ν, ω) by (4.47)–(4.48).  The hybrid-system pieces
+    (:meth:`u_mod`, :meth:`command`, and the 2D controller's sets) are exposed for the
+    closed-loop simulation.
+    """
+
+    def __init__(self, controller: Any, params: UnicycleParams) -> None:
+        if _is_nonconvex(controller):
+            self.chapter = 4
+        elif _is_convex(controller):
+            self.chapter = 3
+        else:
+            raise TypeError(
+                "UnicycleController drives the 2D hybrid controllers of chapters 3 and 4 "
+                f"(HybridConvex2D, HybridNonconvex2D), not {type(controller).__name__}"
+            )
+        if not isinstance(params, UnicycleParams):
+            raise TypeError(f"params must be UnicycleParams, got {type(params).__name__}")
+        self.controller = controller
+        self.params = params
+        if self.chapter == 4:
+            p = controller.params
+            self._gamma = float(p.gamma)
+            self._ra = float(p.ra)
+            self._kappa_r = float(p.kappa_r)
+
+    def initial_state(self, pose: ArrayLike) -> Any:
+        """The controller's initial discrete state at x(0) = pose[:2] (chapter 4: h = x(0),
+        m = 0, Theorem 4.1; chapter 3: m = 0)."""
+        x = _position(pose)
+        if self.chapter == 4:
+            return self.controller.initial_state(x)
+        return self.controller.initial_state()
+
+    def mode(self, q: Any) -> int:
+        """The mode indicator m of a discrete state."""
+        return int(self.controller.mode(q))
+
+    def u_mod(self, x: NDArray[np.float64], q: Any, obs: Observation) -> tuple[float, float]:
+        """The planar velocity the unicycle tracks (module docstring): chapter 4 (4.10a)
+        with v replaced by v_d (4.44); chapter 3 the controller's u (3.4a)."""
+        if self.chapter == 4 and q.m != 0:
+            v1, v2 = band_keeping_field(x, obs, q.m, self._gamma, self._ra)
+            k = self._kappa_r
+            return (k * v1, k * v2)
+        u = self.controller.flow(x, q, obs)
+        return (float(u[0]), float(u[1]))
+
+    def command(self, pose: NDArray[np.float64], q: Any, obs: Observation) -> tuple[float, float]:
+        """(ν, ω) for the pose in discrete state q, given the observation at pose[:2]."""
+        x = pose[:2]
+        return velocity_mapping(float(pose[2]), self.u_mod(x, q, obs), self.params)
+
+    def step(
+        self, pose: ArrayLike, q: Any, perception: Perception2D
+    ) -> tuple[tuple[float, float], Any]:
+        """One control update: ((ν, ω), q') for pose (x1, x2, θ) in discrete state q."""
+        p = np.asarray(pose, dtype=float)
+        if p.shape != (3,):
+            raise ValueError(f"pose must be (x1, x2, θ), got shape {p.shape}")
+        x = p[:2]
+        obs = observe_at(perception, p)
+        if self.controller.in_jump_set(x, q, obs):
+            q = self.controller.jump(x, q, obs)
+        return velocity_mapping(float(p[2]), self.u_mod(x, q, obs), self.params), q
+
+
+_TAKES_HEADING: dict[type, bool] = {}
+
+
+def observe_at(perception: Perception2D, pose: NDArray[np.float64]) -> Observation:
+    """``perception.observe(pose[:2])``, with ``heading=pose[2]`` when the perception's
+    ``observe`` takes a heading (the simulated LiDAR, whose beams turn with the robot)."""
+    cls = type(perception)
+    takes = _TAKES_HEADING.get(cls)
+    if takes is None:
+        import inspect
+
+        try:
+            takes = "heading" in inspect.signature(perception.observe).parameters
+        except (TypeError, ValueError):  # pragma: no cover - no signature to read
+            takes = False
+        _TAKES_HEADING[cls] = takes
+    if takes:
+        return perception.observe(pose[:2], heading=float(pose[2]))  # type: ignore[call-arg]
+    return perception.observe(pose[:2])
+
+
+def _position(pose: ArrayLike) -> NDArray[np.float64]:
+    p = np.asarray(pose, dtype=float)
+    if p.ndim != 1 or p.shape[0] not in (2, 3):
+        raise ValueError(f"pose must be (x1, x2, θ) (or (x1, x2)), got shape {p.shape}")
+    return p[:2].copy()

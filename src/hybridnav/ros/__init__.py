@@ -1,0 +1,34 @@
+"""ROS 2 deployment (the ``ros`` extra): the hybridnav node and a test simulator node.
+
+:mod:`hybridnav.ros.navigator`, :mod:`hybridnav.ros.messages`,
+:mod:`hybridnav.ros.pose_history` and :mod:`hybridnav.ros.kinematic_sim` are plain Python
+(no rclpy): the node's logic, message checks, scan/pose pairing and the simulated plant.
+:mod:`hybridnav.ros.node` and :mod:`hybridnav.ros.sim_node` import rclpy.  :func:`main`
+is the ``hybridnav-ros-node`` entry point: the node, or a one-line error naming the extra
+when rclpy is missing.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+from collections.abc import Sequence
+
+__all__ = ["INSTALL_HINT", "main"]
+
+INSTALL_HINT = "pip install 'hybridnav[ros]'"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the hybridnav node (:func:`hybridnav.ros.node.main`); exit status 2 with the
+    reason when the ``ros`` extra (rclpy and the message packages) cannot be imported."""
+    try:
+        node = importlib.import_module("hybridnav.ros.node")
+    except ImportError as e:
+        print(
+            f"hybridnav-ros-node: error: the ROS 2 node needs the 'ros' extra: {INSTALL_HINT} "
+            f"({e})",
+            file=sys.stderr,
+        )
+        return 2
+    return node.main(argv)

@@ -1,0 +1,445 @@
+"""The ROS 2 node's logic without ROS: settings, scan/pose pairing, staleness, one step.
+
+:class:`Navigator` is what :class:`hybridnav.ros.node.HybridnavNode` calls from its
+callbacks; everything here is plain Python and tested without rclpy.
+
+One control update per accepted scan (the thesis's Turtlebot3 runs Algorithms 3–4 at
+the LiDAR's 5 Hz, §4.7.1):
+
+1. the scan is converted and checked (:func:`~hybridnav.ros.messages.scan_from_message`);
+2. it is paired with the pose at its stamp, interpolated in a short odometry history
+   (:class:`~hybridnav.ros.pose_history.PoseHistory`); a scan newer than the newest
+   odometry waits until odometry passes its stamp (several may wait, and are then used
+   in stamp order, so odometry lagging by more than a scan period loses no update; one
+   still waiting ``scan_timeout`` after its stamp is dropped as stale);
+3. the pose is translated into the target frame (the controllers put the target at the
+   origin): x = (x − g_x, y − g_y), θ unchanged;
+4. ``UnicycleController.step(pose, q, perception)`` — the same call the simulators make —
+   with a perception that answers from that one scan taken at that pose (chapter 4: the
+   virtual ring of :class:`~hybridnav.perception.ring2d.RingScanPerception`, through the
+   registry's ``scan_perception`` hook);
+5. within ``goal_tolerance`` of the goal the command is zero (``reached``).
+
+The robot is stopped (zero command, :meth:`Navigator.watchdog`) while no scan has been
+accepted for ``scan_timeout`` seconds (missing, stale, or only bad scans) or no odometry
+for ``odom_timeout``; a scan that arrives more than ``scan_timeout`` after its stamp is
+refused as stale.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hybridnav.errors import ParameterError
+from hybridnav.perception.base import Observation
+from hybridnav.ros.messages import BadMessage, pose_from_odometry, scan_from_message, stamp_seconds
+from hybridnav.ros.pose_history import Pose2D, PoseHistory
+from hybridnav.sensors.scan import LaserScan
+
+__all__ = ["Command", "Navigator", "NavigatorSettings", "OneScanPerception"]
+
+CONTROLLER_TYPE = "hybrid_nonconvex_2d"
+"""The controller the node runs: chapter 4 from a LiDAR (the thesis's Turtlebot3 run)."""
+
+
+@dataclass(frozen=True)
+class NavigatorSettings:
+    """The node's ROS parameters, with the thesis's names (SPEC §2, §4.7.1 defaults).
+
+    Controller (4.10), Algorithms 3–4: ``r`` robot radius (Turtlebot3 Burger 0.105 m),
+    ``rs`` safety margin, ``alpha`` the reshaping radius α > ra, ``gamma`` γ ∈ (0, α − ra)
+    (0: (α − ra)/2), ``gamma_s`` γs ∈ (0, γ) (0: γ/2; Algorithm 4's β = ra + γs),
+    ``epsilon`` ε the exit hysteresis (4.22), ε < ra, ``delta`` δ the ball B_δ(0) of
+    (4.21), ``kappa_s``, ``kappa_r`` the gains of (4.10a), ``direction`` ±1,
+    ``smoothing_beams`` (odd). Unicycle mapping (4.47)–(4.48): ``kappa_nu``,
+    ``kappa_omega``, ``n``, ``max_speed`` νmax, ``max_turn_rate`` ωmax; ``control_rate``
+    the LiDAR's rate (Hz) the band is checked for (:func:`~hybridnav.control.unicycle.
+    unicycle_check`: the landing overshoot of a unicycle at that rate must stay within rs).
+
+    Defaults: the Turtlebot3 Burger run of §4.7.1 (rs = 0.03, α = 0.3, gains 1, 5 Hz) with
+    the two changes of the shipped ``fig4-20`` scenario: ε = 0.12, because Lemma 4.5
+    bounds ε by ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra) < ra = 0.135 whatever the
+    world (the thesis's 0.15 is never admissible), and the layers γ = 0.16, γs = 0.12,
+    which the unicycle's turn at 5 Hz needs (γ = (α − ra)/2 fails the check).
+    Goal: ``goal_x``, ``goal_y`` in ``odom_frame``, ``goal_tolerance``.  Safety:
+    ``scan_timeout``, ``odom_timeout`` (s), ``max_invalid_fraction`` of dropped beams,
+    ``history`` (s of odometry kept), ``watchdog_rate`` (Hz).  Frames: ``odom_frame``
+    (odometry and goals), ``scan_frame`` (the LiDAR, assumed at the robot's centre with
+    its zero bearing along the heading), ``base_frame`` (the robot's: the frame of a
+    stamped command).  ``cmd_vel_stamped``: publish geometry_msgs/TwistStamped instead of
+    Twist (Turtlebot3's ``enable_stamped_cmd_vel``, Nav2's default from Jazzy on).
+    ``mcap_file``: log the run there ("" = no log).
+    """
+
+    r: float = 0.105
+    rs: float = 0.03
+    alpha: float = 0.3
+    gamma: float = 0.16
+    gamma_s: float = 0.12
+    epsilon: float = 0.12
+    delta: float = 0.05
+    kappa_s: float = 1.0
+    kappa_r: float = 1.0
+    direction: int = 1
+    smoothing_beams: int = 1
+    kappa_nu: float = 1.0
+    kappa_omega: float = 1.0
+    n: int = 1
+    max_speed: float = 0.15
+    max_turn_rate: float = 2.84
+    control_rate: float = 5.0
+    goal_x: float = 0.0
+    goal_y: float = 0.0
+    goal_tolerance: float = 0.05
+    scan_timeout: float = 0.5
+    odom_timeout: float = 0.5
+    max_invalid_fraction: float = 0.5
+    history: float = 2.0
+    watchdog_rate: float = 10.0
+    odom_frame: str = "odom"
+    scan_frame: str = "base_scan"
+    base_frame: str = "base_link"
+    cmd_vel_stamped: bool = False
+    mcap_file: str = ""
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> NavigatorSettings:
+        """Settings from a name → value mapping (ParameterError naming the key for an
+        unknown name or a value of the wrong type; an integer is taken for a float)."""
+        defaults = cls()
+        known = {f.name for f in fields(cls)}
+        unknown = set(values) - known
+        if unknown:
+            raise ParameterError(sorted(unknown)[0], f"unknown parameter; known: {sorted(known)}")
+        typed: dict[str, Any] = {}
+        for key, v in values.items():
+            want = type(getattr(defaults, key))
+            if want is float and isinstance(v, int) and not isinstance(v, bool):
+                v = float(v)
+            if type(v) is not want:
+                raise ParameterError(
+                    key, f"must be of type {want.__name__}, got {v!r} ({type(v).__name__})"
+                )
+            typed[key] = v
+        return replace(defaults, **typed)
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @property
+    def ra(self) -> float:
+        return self.r + self.rs
+
+    def controller_params(self) -> Any:
+        """The chapter-4 parameters, checked (ParameterError names the key)."""
+        from hybridnav.control.nonconvex2d import Nonconvex2DParams
+
+        def pos(key: str, allow_zero: bool = False) -> float:
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ParameterError(key, f"must be a finite number, got {v!r}")
+            if v < 0.0 or (v == 0.0 and not allow_zero):
+                raise ParameterError(key, f"must be {'≥' if allow_zero else '>'} 0, got {v!r}")
+            return float(v)
+
+        r = pos("r", allow_zero=True)
+        rs = pos("rs")
+        alpha = pos("alpha")
+        ra = r + rs
+        if not alpha > ra:
+            raise ParameterError("alpha", f"α = {alpha:g} must exceed ra = r + rs = {ra:g}")
+        gamma = pos("gamma", allow_zero=True) or 0.5 * (alpha - ra)
+        if not gamma < alpha - ra:
+            raise ParameterError("gamma", f"γ = {gamma:g} must lie in (0, α − ra = {alpha - ra:g})")
+        gamma_s = pos("gamma_s", allow_zero=True) or 0.5 * gamma
+        if not gamma_s < gamma:
+            raise ParameterError("gamma_s", f"γs = {gamma_s:g} must lie in (0, γ = {gamma:g})")
+        epsilon = pos("epsilon")
+        if not epsilon < ra:
+            raise ParameterError(
+                "epsilon",
+                f"ε = {epsilon:g} must be below ra = r + rs = {ra:g}: Lemma 4.5 bounds it by "
+                "ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra) < ra (4.23)",
+            )
+        if self.direction not in (1, -1) or isinstance(self.direction, bool):
+            raise ParameterError("direction", f"must be 1 or -1, got {self.direction!r}")
+        w = self.smoothing_beams
+        if isinstance(w, bool) or not isinstance(w, int) or w < 1 or w % 2 == 0:
+            raise ParameterError("smoothing_beams", f"must be an odd integer ≥ 1, got {w!r}")
+        return Nonconvex2DParams(
+            r=r,
+            rs=rs,
+            alpha=alpha,
+            gamma=gamma,
+            gamma_s=gamma_s,
+            kappa_s=pos("kappa_s"),
+            kappa_r=pos("kappa_r"),
+            epsilon=epsilon,
+            delta=pos("delta"),
+            direction=int(self.direction),
+        )
+
+    def unicycle_params(self) -> Any:
+        """The velocity mapping's parameters (ParameterError names the key)."""
+        from hybridnav.control.unicycle import UnicycleParams
+
+        return UnicycleParams(
+            max_speed=self.max_speed,
+            max_turn_rate=self.max_turn_rate,
+            kappa_nu=self.kappa_nu,
+            kappa_omega=self.kappa_omega,
+            n=self.n,
+        )
+
+    def check(self) -> None:
+        """Check the settings that are not the controller's (ParameterError)."""
+        for key in ("goal_x", "goal_y"):
+            if not math.isfinite(getattr(self, key)):
+                raise ParameterError(key, f"must be finite, got {getattr(self, key)!r}")
+        for key in ("goal_tolerance", "scan_timeout", "odom_timeout", "history", "watchdog_rate",
+                    "control_rate"):
+            v = getattr(self, key)
+            if not (math.isfinite(v) and v > 0.0):
+                raise ParameterError(key, f"must be a finite number > 0, got {v!r}")
+        if not 0.0 <= self.max_invalid_fraction <= 1.0:
+            raise ParameterError(
+                "max_invalid_fraction", f"must lie in [0, 1], got {self.max_invalid_fraction!r}"
+            )
+        if self.history < self.scan_timeout:
+            raise ParameterError(
+                "history", f"must be at least scan_timeout = {self.scan_timeout:g} s"
+            )
+
+
+@dataclass(frozen=True)
+class Command:
+    """What the node publishes: (ν, ω) and why, with the controller's state.
+
+    ``status``: ``moving`` (a control update), ``reached`` (within goal_tolerance: zero),
+    ``stopped`` (zero; ``reason`` says why: ``no_scan``, ``stale_scan``, ``no_odometry``,
+    ``stale_odometry``, ``shutdown``).  ``hit_point`` is in the odometry frame.
+    """
+
+    nu: float
+    omega: float
+    status: str
+    reason: str = ""
+    mode: int | None = None
+    hit_point: tuple[float, float] | None = None
+    stamp: float = math.nan
+    """The stamp of the scan the command answers (NaN for a stop)."""
+    compute_s: float = math.nan
+    """Wall time of the control update: the message's conversion and checks, then the
+    pairing, perception and step (not the time a scan waited for odometry)."""
+
+    @property
+    def is_stop(self) -> bool:
+        return self.nu == 0.0 and self.omega == 0.0
+
+
+class OneScanPerception:
+    """A :class:`~hybridnav.perception.base.Perception2D` answering from one scan taken
+    at the robot's pose: ``observe(x)`` is ``perception.observe_scan(scan, x, heading)``."""
+
+    def __init__(self, perception: Any, scan: LaserScan, heading: float) -> None:
+        self.perception = perception
+        self.scan = scan
+        self.heading = float(heading)
+
+    def observe(self, x: NDArray[np.float64]) -> Observation:
+        obs: Observation = self.perception.observe_scan(self.scan, x, self.heading)
+        return obs
+
+
+class Navigator:
+    """The node's state machine (see the module docstring).  Times are the node clock's
+    seconds (``now``), stamps the messages'."""
+
+    def __init__(self, settings: NavigatorSettings) -> None:
+        from hybridnav.control.nonconvex2d import HybridNonconvex2D
+        from hybridnav.control.registry import family
+        from hybridnav.control.unicycle import UnicycleController, unicycle_check
+
+        settings.check()
+        self.settings = settings
+        self.params = settings.controller_params()
+        uparams = settings.unicycle_params()
+        unicycle_check(self.params, uparams, settings.control_rate)
+        controller = HybridNonconvex2D(self.params)
+        self.unicycle = UnicycleController(controller, uparams)
+        hook = family(CONTROLLER_TYPE).scan_perception
+        assert hook is not None
+        self.perception = hook(self.params, settings.smoothing_beams)
+        self.history = PoseHistory(settings.history)
+        self.goal = (float(settings.goal_x), float(settings.goal_y))
+        self.q: Any = None
+        """The controller's discrete state; None until the first update (and after a new
+        goal): then ``initial_state`` at the pose of that update."""
+        self.last_scan_stamp: float | None = None
+        self.last_command: Command | None = None
+        self.rejected: dict[str, int] = {}
+        self.updates = 0
+        self._pending: list[tuple[float, LaserScan, float]] = []
+        """Accepted scans newer than the newest odometry: (stamp, scan, conversion time),
+        in stamp order."""
+        self.last_accepted: tuple[float, LaserScan] | None = None
+        """The last scan that passed the checks (stamp, scan)."""
+
+    # -- inputs ----------------------------------------------------------------------------
+
+    def set_goal(self, x: float, y: float) -> None:
+        """A new goal (odometry frame): the hybrid state restarts at the next update."""
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise BadMessage("bad_pose", f"goal ({x}, {y}) is not finite")
+        self.goal = (float(x), float(y))
+        self.q = None
+
+    def reject(self, err: BadMessage) -> None:
+        """Count a refused message."""
+        self.rejected[err.reason] = self.rejected.get(err.reason, 0) + 1
+
+    def on_odometry(self, msg: Any, now: float) -> Command | None:
+        """Record an odometry message; returns the update of the newest scan that was
+        waiting for it, if any (older waiting scans are used first, in order).
+        BadMessage for a message the node refuses."""
+        pose = pose_from_odometry(msg, self.settings.odom_frame)
+        newest = self.history.newest
+        if newest is not None and not pose.t > newest.t:
+            raise BadMessage("out_of_order", f"odometry stamp {pose.t} not after {newest.t}")
+        self.history.add(pose)
+        return self._try_pending(now)
+
+    def add_pose(self, pose: Pose2D, now: float) -> Command | None:
+        """:meth:`on_odometry` for a pose already converted."""
+        self.history.add(pose)
+        return self._try_pending(now)
+
+    def on_scan(self, msg: Any, now: float) -> Command | None:
+        """A LaserScan message: the update at its stamp, or None while it waits for
+        odometry.  BadMessage for a scan the node refuses (it is not used)."""
+        t0 = time.perf_counter()
+        t = stamp_seconds(msg)
+        s = self.settings
+        scan = scan_from_message(msg, s.scan_frame, s.max_invalid_fraction)
+        return self.on_laser_scan(t, scan, now, time.perf_counter() - t0)
+
+    def on_laser_scan(
+        self, t: float, scan: LaserScan, now: float, convert_s: float = 0.0
+    ) -> Command | None:
+        """:meth:`on_scan` for a scan already converted (in ``convert_s`` seconds), taken
+        at time t."""
+        s = self.settings
+        if not scan.range_max > 2.0 * self.params.alpha:
+            raise BadMessage(
+                "range_too_short",
+                f"range_max = {scan.range_max:g} must exceed 2α = {2 * self.params.alpha:g} (§4.6)",
+            )
+        if now - t > s.scan_timeout:
+            raise BadMessage("stale_scan", f"scan stamped {t:.3f} arrived at {now:.3f}")
+        last = self._pending[-1][0] if self._pending else self.last_scan_stamp
+        if last is not None and not t > last:
+            raise BadMessage("out_of_order", f"scan stamp {t} not after {last}")
+        self.last_accepted = (t, scan)
+        newest = self.history.newest
+        if newest is None or t > newest.t:
+            self._pending.append((t, scan, convert_s))
+            self._drop_stale_pending(now)
+            return None
+        return self._update(t, scan, convert_s)
+
+    def _drop_stale_pending(self, now: float) -> None:
+        while self._pending and now - self._pending[0][0] > self.settings.scan_timeout:
+            self._pending.pop(0)
+            self.reject(BadMessage("stale_scan", "no odometry reached the scan's stamp"))
+
+    def _try_pending(self, now: float) -> Command | None:
+        """Use the waiting scans odometry has now passed, oldest first; the last command."""
+        self._drop_stale_pending(now)
+        newest = self.history.newest
+        cmd: Command | None = None
+        while self._pending and newest is not None and self._pending[0][0] <= newest.t:
+            t, scan, convert_s = self._pending.pop(0)
+            try:
+                cmd = self._update(t, scan, convert_s)
+            except BadMessage as e:
+                self.reject(e)
+        return cmd
+
+    def _update(self, t: float, scan: LaserScan, convert_s: float) -> Command:
+        t0 = time.perf_counter()
+        pose = self.history.at(t)
+        if pose is None:
+            raise BadMessage("no_pose", f"no odometry around the scan's stamp {t:.3f}")
+        gx, gy = self.goal
+        x = np.array([pose.x - gx, pose.y - gy, pose.theta])
+        if self.q is None:
+            self.q = self.unicycle.initial_state(x)
+        perception = OneScanPerception(self.perception, scan, pose.theta)
+        (nu, omega), q = self.unicycle.step(x, self.q, perception)
+        self.q = q
+        self.last_scan_stamp = t
+        self.updates += 1
+        status = "moving"
+        if math.hypot(float(x[0]), float(x[1])) <= self.settings.goal_tolerance:
+            nu, omega, status = 0.0, 0.0, "reached"
+        cmd = Command(
+            float(nu),
+            float(omega),
+            status,
+            mode=self.unicycle.mode(q),
+            hit_point=self._hit_point(q),
+            stamp=t,
+            compute_s=convert_s + (time.perf_counter() - t0),
+        )
+        self.last_command = cmd
+        return cmd
+
+    def _hit_point(self, q: Any) -> tuple[float, float] | None:
+        h = getattr(q, "hit_point", None)
+        if h is None or not (math.isfinite(h[0]) and math.isfinite(h[1])):
+            return None
+        return (float(h[0]) + self.goal[0], float(h[1]) + self.goal[1])
+
+    # -- the watchdog ----------------------------------------------------------------------
+
+    def stale_reason(self, now: float) -> str | None:
+        """Why the robot must stop now, or None."""
+        s = self.settings
+        if self.last_scan_stamp is None:
+            return "no_scan"
+        if now - self.last_scan_stamp > s.scan_timeout:
+            return "stale_scan"
+        newest = self.history.newest
+        if newest is None:
+            return "no_odometry"
+        if now - newest.t > s.odom_timeout:
+            return "stale_odometry"
+        return None
+
+    def watchdog(self, now: float) -> Command | None:
+        """A zero command when scans or odometry are missing or stale, else None."""
+        reason = self.stale_reason(now)
+        if reason is None:
+            return None
+        return self.stop(reason)
+
+    def stop(self, reason: str) -> Command:
+        """A zero command (and the state it leaves the controller in)."""
+        q = self.q
+        cmd = Command(
+            0.0,
+            0.0,
+            "stopped",
+            reason,
+            mode=self.unicycle.mode(q) if q is not None else None,
+            hit_point=self._hit_point(q) if q is not None else None,
+        )
+        self.last_command = cmd
+        return cmd
