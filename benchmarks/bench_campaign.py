@@ -75,10 +75,10 @@ def main() -> None:
         root = Path(tmp)
         # warm-up: numba kernels loaded, worlds cached
         timed(campaign(ctrls, 1, 1, 99), root / "warm", InProcessExecutor(), 1)
-        print("episodes per second per core (same 3 worlds × 2 starts, in-process):")
+        print("episodes per second per core (same 4 worlds × 3 starts, in-process):")
         print(f"  {'controller':24s} {'episodes':>8s} {'wall [s]':>9s} {'ep/s':>7s}  outcomes")
         for c in ctrls:
-            camp = campaign([c], 3, 2, 0)
+            camp = campaign([c], 4, 3, 0)
             out = root / f"one-{c['type']}"
             wall = timed(camp, out, InProcessExecutor(), 2)
             t = read_rows(out)
@@ -89,15 +89,16 @@ def main() -> None:
             print(f"  {c['type']!s:24s} {n:8d} {wall:9.2f} {n / wall:7.2f}  {outcomes}")
 
         # speed-up of the local pool, 1 -> 2 workers, on the hybrid controller's episodes
-        hybrid = [{"type": "hybrid_convex_2d"}]
-        big = campaign(hybrid, 8, 4, 500)
+        hybrid: list[dict[str, object]] = [{"type": "hybrid_convex_2d"}]
+        n_worlds, per_world = 12, 4
+        big = campaign(hybrid, n_worlds, per_world, 500)
         walls = {}
         for n_workers in (1, 2):
             with LocalPoolExecutor(n_workers) as pool:
                 # spawn the workers and load the kernels before timing
                 timed(campaign(hybrid, 3 * n_workers, 1, 900), root / f"w{n_workers}", pool, 1)
                 walls[n_workers] = timed(big, root / f"pool{n_workers}", pool, 2)
-        n = 8 * 4
+        n = n_worlds * per_world
         print(f"local pool, {n} hybrid episodes (chunks of 2):")
         for k, w in walls.items():
             print(f"  {k} worker{'s' if k > 1 else ' '}: {w:6.2f} s  {n / w:6.2f} ep/s")

@@ -7,7 +7,10 @@ starts (checked), another controller — runs them all, optionally from a grid o
 too (:mod:`hybridnav.comparison`), and draws one figure with a writer of
 :mod:`hybridnav.viz.comparison`: ``DIR/<scenario>/<scenario>-comparison.png``.  Its entry
 of ``index.json`` has the runs of every scenario and, for a grid, the count of each
-status per controller.
+status per controller; its ``all_reached`` says whether the hybrid controller reached
+the target from every start (the grid's included) — the baselines' outcomes are in
+``baselines_all_reached`` and ``compared``, since a baseline that stalls is the figure's
+point — and ``any_collision`` covers every run.
 """
 
 from __future__ import annotations
@@ -34,7 +37,8 @@ def _potential_field(
 ) -> Path:
     from hybridnav.viz.comparison import potential_field_figure
 
-    return potential_field_figure(pairs[0], pairs[1] if len(pairs) > 1 else None, path)
+    title = f"Fig. {figure}: a potential field reaching the target and stalling in a U-shaped trap"
+    return potential_field_figure(pairs[0], pairs[1] if len(pairs) > 1 else None, path, title)
 
 
 def _navigation_function(
@@ -42,15 +46,15 @@ def _navigation_function(
 ) -> Path:
     from hybridnav.viz.comparison import navigation_function_figure
 
-    return navigation_function_figure(pairs, grids, path)
+    title = f"Fig. {figure}: a navigation function's spurious equilibria and failure set"
+    return navigation_function_figure(pairs, grids, path, title)
 
 
 def _hyperplane(pairs: Pairs, grids: Mapping[str, OutcomeGrid], path: Path, figure: str) -> Path:
     from hybridnav.viz.comparison import hyperplane_figure
 
     title = (
-        f"Fig. {figure}: separating hyperplanes and the hybrid controller, "
-        "same LiDAR, same starts"
+        f"Fig. {figure}: separating hyperplanes and the hybrid controller, same LiDAR, same starts"
     )
     return hyperplane_figure(pairs[0], pairs[1], path, title)
 
@@ -75,6 +79,11 @@ def _runs(result: ScenarioResult) -> list[dict[str, Any]]:
         }
         for r in result.runs
     ]
+
+
+def _is_hybrid(scenario: Scenario) -> bool:
+    """Whether the scenario runs one of the thesis's hybrid controllers (not a baseline)."""
+    return scenario.controller_type.startswith("hybrid_")
 
 
 def comparison_job(job: FigureJob, folder: Path, log: Callable[[str], None]) -> dict[str, Any]:
@@ -103,13 +112,20 @@ def comparison_job(job: FigureJob, folder: Path, log: Callable[[str], None]) -> 
     path = WRITERS[job.writer](pairs, grids, folder / f"{job.scenario}-comparison.png", job.figure)
     log(f"  wrote {path}")
     results = [res for _, res in pairs]
+    hybrid = [res for sc, res in pairs if _is_hybrid(sc)]
+    hybrid_grids = [g for sc in scenarios if _is_hybrid(sc) and (g := grids.get(sc.name))]
     entry: dict[str, Any] = {
         "figure": job.figure,
         "scenario": job.scenario,
         "what": job.what,
         "files": [str(path)],
-        "all_reached": all(r.all_reached for r in results),
-        "any_collision": any(r.any_collision for r in results),
+        # the figure's claim: the hybrid controller arrives (from the grid too); a
+        # baseline that stalls is what the figure shows, not a failure of the command
+        "all_reached": all(r.all_reached for r in hybrid)
+        and all(g.failure_fraction == 0.0 for g in hybrid_grids),
+        "any_collision": any(r.any_collision for r in results)
+        or any(g.result.any_collision for g in grids.values()),
+        "baselines_all_reached": all(res.all_reached for sc, res in pairs if not _is_hybrid(sc)),
         "runs": _runs(results[0]),
         "compared": [
             {

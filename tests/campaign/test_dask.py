@@ -35,6 +35,9 @@ def test_local_cluster_gives_the_rows_of_the_local_pool(
     a = read_rows(micro_pool_dir)
     b = read_rows(tmp_path / "dask")
     assert len(a["status"]) == len(b["status"]) == res.planned
+    # real runs on both sides (not rows of errors that would agree trivially)
+    assert "error" not in set(b["status"]) and "reached" in set(b["status"])
+    assert np.all(np.asarray(b["steps"]) > 0)
     for name, tp in COLUMNS:
         if name == "wall_time_s":
             continue

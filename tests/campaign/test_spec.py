@@ -214,6 +214,19 @@ def test_missing_file_and_unknown_shipped_name(tmp_path: Any) -> None:
         load_campaign("no-such-campaign")
 
 
+def test_an_output_directory_does_not_hide_a_shipped_campaign(
+    tmp_path: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # `hybridnav campaign convex2d-small --out convex2d-small`, then the same command
+    # again to resume it: the directory in the working directory is not the spec
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "convex2d-small").mkdir()
+    assert load_campaign("convex2d-small").name == "convex2d-small"
+    (tmp_path / "results").mkdir()
+    with pytest.raises(CampaignError, match="is a directory"):
+        load_campaign("results")
+
+
 def test_fingerprint_ignores_what_only_grows_the_campaign() -> None:
     a = parse(base())
     grown = base()
@@ -264,3 +277,19 @@ def test_the_1000_run_campaign_has_1000_runs_per_controller() -> None:
     for ci, ctrl in enumerate(c.controllers):
         n = sum(1 for t in plan_tasks(c) if t.controller == ci and t.group in sample)
         assert n >= 1000, (ctrl.name, n)
+
+
+def test_the_stall_map_campaign_draws_world_12_of_the_1000_run_campaign() -> None:
+    # convex2d-1000-map's grid is over the world of convex2d-1000's `mixed` group where
+    # the baselines failed most often: the same generator, parameters and seed
+    from hybridnav.campaign.runner import world_and_starts
+
+    big = load_campaign("convex2d-1000", trial=False)
+    small = load_campaign("convex2d-1000-map", trial=False)
+    (grid,) = small.groups
+    assert grid.role == "map" and grid.starts.grid == 20
+    w_big, _ = world_and_starts(big.group("mixed"), 12)
+    w_map, starts = world_and_starts(grid, 0)
+    assert repr(w_big) == repr(w_map)
+    assert len(starts) > 300
+    assert (big.radius, big.t_max, big.dt) == (small.radius, small.t_max, small.dt)

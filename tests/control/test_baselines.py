@@ -246,3 +246,47 @@ def test_sh_stalls_in_front_of_long_flat_wall(start: tuple[float, float]) -> Non
 def test_sh_refuses_range_below_radius() -> None:
     with pytest.raises(ParameterError):
         SeparatingHyperplane(1.0, 0.1, 0.2)
+
+
+# -- the hybrid controller where the baselines stall ------------------------------------------
+
+
+def _hybrid_run(world: World, start: tuple[float, float], t_max: float) -> RunResult:
+    """The chapter-3 hybrid controller (map-based, registry defaults, r = 0.2)."""
+    from hybridnav.control.registry import family
+    from hybridnav.runner import run_family_start
+
+    fam = family("hybrid_convex_2d")
+    params = fam.params_for_start(world, PARAMS.r, None, fam.overrides_for({}, "map"), start)
+    return run_family_start(fam, world, params, start, t_max=t_max, dt=0.01)
+
+
+@pytest.mark.parametrize(
+    ("world", "start"),
+    [
+        # where the separating hyperplanes stall against the flat wall
+        (FLAT_WALL, (1.0, 4.0)),
+        (FLAT_WALL, (-2.5, 3.0)),
+        (FLAT_WALL, (0.0, 2.0)),
+        # where the navigation function with a small κ stalls at its spurious minimum
+        # (the hybrid controller needs no outer boundary: the plane outside the disks)
+        (SPHERES, (0.3, 2.3)),
+        (SPHERES, (-0.5, 2.5)),
+    ],
+)
+def test_hybrid_reaches_the_target_where_a_baseline_stalls(
+    world: World, start: tuple[float, float]
+) -> None:
+    res = _hybrid_run(world, start, 100.0)
+    assert res.status == "reached", (res.status, res.arc.x[-1])
+    assert not res.collided and res.min_clearance > 0.0
+
+
+def test_hybrid_refuses_the_touching_u_trap_of_the_apf_test() -> None:
+    # the U_TRAP's three boxes are 0.05 m apart: not a chapter-3 world (Assumption 3.1);
+    # the chapter-3 U of Fig. 1.1 (separated bars) is in tests/test_reproduce_comparison.py
+    from hybridnav.control.registry import family
+
+    fam = family("hybrid_convex_2d")
+    with pytest.raises(ParameterError):
+        fam.params_for_start(U_TRAP, PARAMS.r, None, fam.overrides_for({}, "map"), (0.3, 3.0))

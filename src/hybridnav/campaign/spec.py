@@ -521,7 +521,9 @@ def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
 
     As for scenarios: a Path, a string ending in ``.yaml``/``.yml``, containing a path
     separator or naming an existing file is read as a file; any other string is looked
-    up among the shipped campaigns (:func:`list_campaigns`).
+    up among the shipped campaigns (:func:`list_campaigns`).  A directory of the same
+    name (e.g. a campaign's output written with ``--out NAME``) does not hide a shipped
+    campaign.
     """
     label = str(path_or_name)
     path = Path(path_or_name)
@@ -530,7 +532,7 @@ def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
         or path.suffix in (".yaml", ".yml")
         or "/" in label
         or "\\" in label
-        or path.exists()
+        or path.is_file()
     )
     if as_file:
         if not path.is_file():
@@ -544,6 +546,8 @@ def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
             raise CampaignError(label, "file", f"cannot be read: {e.strerror or e}") from None
         return parse_campaign(text, label, name=path.stem, source=path, trial=trial)
     shipped = _shipped().get(label)
+    if shipped is None and path.is_dir():
+        raise CampaignError(label, "file", "is a directory, not a campaign file")
     if shipped is None:
         names = ", ".join(sorted(_shipped())) or "none"
         raise CampaignError(

@@ -436,7 +436,9 @@ def _panel(
 # -- the figures ---------------------------------------------------------------------------------
 
 
-def potential_field_figure(apf: Pair, hybrid: Pair | None, path: Path) -> Path:
+def potential_field_figure(
+    apf: Pair, hybrid: Pair | None, path: Path, title: str | None = None
+) -> Path:
     """Fig. 1.1: the potential field from each start (one panel per start, at most 3),
     with the hybrid controller's path from the same start dashed over it."""
     sc, res = apf
@@ -466,14 +468,47 @@ def potential_field_figure(apf: Pair, hybrid: Pair | None, path: Path) -> Path:
     if hybrid is not None:
         handles.insert(1, Line2D([], [], color="0.3", linestyle="--", label="hybrid (dashed)"))
     fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
-    fig.suptitle(f"{sc.name}: a potential field reaching the target and stalling", fontsize=11)
+    fig.suptitle(
+        title or f"{sc.name}: a potential field reaching the target and stalling", fontsize=11
+    )
     return save(fig, path, tight=True)
+
+
+def _outcome_line(runs: Sequence[Any]) -> str:
+    """The panel's outcome line: "n of N runs reached (stalled 6, timeout 1)"."""
+    n = len(runs)
+    reached = sum(r.status == "reached" for r in runs)
+    others: dict[str, int] = {}
+    for r in runs:
+        if r.status != "reached":
+            others[r.status] = others.get(r.status, 0) + 1
+    line = f"{reached} of {n} runs reached"
+    if others:
+        line += " (" + ", ".join(f"{s} {c}" for s, c in sorted(others.items())) + ")"
+    return line
+
+
+def _ghost_circle(ax: Axes, disk: tuple[tuple[float, float], float]) -> None:
+    """Another controller's outer circle B(c0, r0), dotted: not part of this world."""
+    (cx, cy), r0 = disk
+    ax.add_patch(
+        Circle(
+            (cx, cy),
+            r0,
+            fill=False,
+            edgecolor=style.WORKSPACE_EDGE,
+            linewidth=1.0,
+            linestyle=":",
+            zorder=1.6,
+        )
+    )
 
 
 def navigation_function_figure(
     panels: Sequence[Pair],
     grids: Mapping[str, Any],
     path: Path,
+    title: str | None = None,
 ) -> Path:
     """Fig. 1.3: each scenario's paths (top row) and, when ``grids`` holds an
     :class:`~hybridnav.comparison.OutcomeGrid` under its name, the outcome of every start
@@ -489,12 +524,11 @@ def navigation_function_figure(
         sc, res = pair
         kappa = getattr(res.runs[0].params, "kappa", None) if res.runs else None
         what = _label(sc) + (f", κ = {kappa:g}" if kappa is not None and not _is_hybrid(sc) else "")
-        stalled = sum(r.status == "stalled" for r in res.runs)
         _panel(
             axs[0, k],
             pair,
             res.runs,
-            f"{what}\n{stalled} of {len(res.runs)} runs stalled",
+            f"{what}\n{_outcome_line(res.runs)}",
             view=view,
             view_disk=view_disk,
         )
@@ -515,14 +549,34 @@ def navigation_function_figure(
             else:
                 ax.set_axis_off()
             _limits(ax, sc.world, sc.target, view, workspace_disk=disk or view_disk)
-    handles = _legend_handles(baseline=CONTROLLER_LABELS["navigation_function"], hybrid=any(
-        _is_hybrid(p[0]) for p in panels
-    ), statuses=statuses)
+        if disk is None and view_disk is not None:
+            # the hybrid controller runs in the plane outside the disks: the navigation
+            # function's outer circle, dotted, only so the panels read alike
+            for ax in axs[:, k]:
+                if ax.axison:
+                    _ghost_circle(ax, view_disk)
+    handles = _legend_handles(
+        baseline=CONTROLLER_LABELS["navigation_function"],
+        hybrid=any(_is_hybrid(p[0]) for p in panels),
+        statuses=statuses,
+    )
+    if view_disk is not None and any(_workspace_disk(p[0]) is None for p in panels):
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=style.WORKSPACE_EDGE,
+                linewidth=1.0,
+                linestyle=":",
+                label="the navigation function's outer circle\n(no boundary for the hybrid)",
+            )
+        )
     if grids:
         handles += _status_patches(statuses)
     fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=8, frameon=False)
     fig.suptitle(
-        f"{panels[0][0].name}: a navigation function's spurious equilibria and failure set",
+        title
+        or f"{panels[0][0].name}: a navigation function's spurious equilibria and failure set",
         fontsize=11,
     )
     return save(fig, path, tight=True)

@@ -262,11 +262,7 @@ def apf_params_for_start(
     r, rs = _common(world, radius, safety_margin, "apf")
     ra = r + rs
     k_att = _gain(overrides, "k_att")
-    rho0 = (
-        finite_positive("rho0", overrides["rho0"])
-        if "rho0" in overrides
-        else max(2.0 * ra, 0.5)
-    )
+    rho0 = finite_positive("rho0", overrides["rho0"]) if "rho0" in overrides else max(2.0 * ra, 0.5)
     if "k_rep" in overrides:
         k_rep = finite_positive("k_rep", overrides["k_rep"])
     else:
@@ -516,9 +512,7 @@ def sh_check_report(
     """What `hybridnav check` prints for ``type: separating_hyperplane``."""
     p = sh_params_for_start(world, radius, safety_margin, overrides, starts[0])
     rs_ = p.sensing_range if math.isfinite(p.sensing_range) else "inf (every obstacle)"
-    return _report(
-        "separating_hyperplane", world, p, {"gain": p.gain, "sensing_range": rs_}
-    )
+    return _report("separating_hyperplane", world, p, {"gain": p.gain, "sensing_range": rs_})
 
 
 def sh_sampled_data_check(
