@@ -431,47 +431,32 @@ def run_scenario(
             if progress is not None:
                 progress(i + min(t / sim.t_max, 1.0), float(n))
 
+        common: dict[str, Any] = {
+            "t_max": sim.t_max,
+            "dt": sim.dt,
+            "goal_tolerance": sim.goal_tolerance,
+            "offset": scenario.target,
+            "progress": report,
+            "perception": perception_for(scenario, params, i),
+            "control_rate": sim.control_rate,
+            "stall_window": sim.stall_window,
+            "stall_distance": sim.stall_distance,
+        }
         if scenario.model == "unicycle":
-            runs.append(
-                run_unicycle_start(
-                    fam,
-                    scenario.world,
-                    params,
-                    x0,
-                    heading=scenario.heading,
-                    unicycle=scenario.unicycle,
-                    t_max=sim.t_max,
-                    dt=sim.dt,
-                    goal_tolerance=sim.goal_tolerance,
-                    offset=scenario.target,
-                    progress=report,
-                    perception=perception_for(scenario, params, i),
-                    control_rate=sim.control_rate,
-                    stall_window=sim.stall_window,
-                    stall_distance=sim.stall_distance,
-                )
-            )
-            if progress is not None:
-                progress(float(i + 1), float(n))
-            continue
-        runs.append(
-            run_family_start(
+            run = run_unicycle_start(
                 fam,
                 scenario.world,
                 params,
                 x0,
-                t_max=sim.t_max,
-                dt=sim.dt,
-                goal_tolerance=sim.goal_tolerance,
-                max_speed=scenario.max_speed,
-                offset=scenario.target,
-                progress=report,
-                perception=perception_for(scenario, params, i),
-                control_rate=sim.control_rate,
-                stall_window=sim.stall_window,
-                stall_distance=sim.stall_distance,
+                heading=scenario.heading,
+                unicycle=scenario.unicycle,
+                **common,
             )
-        )
+        else:
+            run = run_family_start(
+                fam, scenario.world, params, x0, max_speed=scenario.max_speed, **common
+            )
+        runs.append(run)
         if progress is not None:
             progress(float(i + 1), float(n))
     return ScenarioResult(scenario.name, tuple(runs))

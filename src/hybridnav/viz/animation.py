@@ -303,28 +303,8 @@ def _legend_handles(obstacles: bool, r: float, scans: bool, segments: bool) -> l
     """The legend of :func:`plot_trajectories` plus the scan's entries."""
     h: list[Any] = list(style.mode_legend_handles())
     h += style.jump_legend_handles()
-    h.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker=style.START_MARKER,
-            markerfacecolor="white",
-            markeredgecolor="black",
-            label="start",
-        )
-    )
-    h.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker="o",
-            markerfacecolor=style.TARGET_COLOR,
-            markeredgecolor="black",
-            label="target",
-        )
-    )
+    h.append(style.start_legend_handle())
+    h.append(style.target_legend_handle())
     if obstacles:
         h.append(
             Patch(facecolor=style.OBSTACLE_FACE, edgecolor=style.OBSTACLE_EDGE, label="obstacle")

@@ -322,28 +322,8 @@ def _legend_handles(
         handles.append(Line2D([], [], color=BASELINE_COLOR, linewidth=2.0, label=baseline))
     if hybrid:
         handles += style.mode_legend_handles()
-    handles.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker=style.START_MARKER,
-            markerfacecolor="white",
-            markeredgecolor="black",
-            label="start",
-        )
-    )
-    handles.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker="o",
-            markerfacecolor=style.TARGET_COLOR,
-            markeredgecolor="black",
-            label="target",
-        )
-    )
+    handles.append(style.start_legend_handle())
+    handles.append(style.target_legend_handle())
     handles.append(
         Patch(facecolor=style.OBSTACLE_FACE, edgecolor=style.OBSTACLE_EDGE, label="obstacle")
     )

@@ -113,6 +113,32 @@ def mode_legend_handles(linewidth: float = 2.0) -> list[Line2D]:
     ]
 
 
+def start_legend_handle() -> Line2D:
+    """The legend entry of a start marker (white circle)."""
+    return Line2D(
+        [],
+        [],
+        linestyle="none",
+        marker=START_MARKER,
+        markerfacecolor="white",
+        markeredgecolor="black",
+        label="start",
+    )
+
+
+def target_legend_handle() -> Line2D:
+    """The legend entry of the target marker (a filled circle at the origin)."""
+    return Line2D(
+        [],
+        [],
+        linestyle="none",
+        marker="o",
+        markerfacecolor=TARGET_COLOR,
+        markeredgecolor="black",
+        label="target",
+    )
+
+
 def jump_legend_handles() -> list[Line2D]:
     """Legend proxies for the two kinds of switching points."""
     return [

@@ -243,28 +243,8 @@ def plot_trajectories(
         if out.jumps_enter or out.jumps_leave:
             handles += style.jump_legend_handles()
         if out.starts is not None:
-            handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="none",
-                    marker=style.START_MARKER,
-                    markerfacecolor="white",
-                    markeredgecolor="black",
-                    label="start",
-                )
-            )
-        handles.append(
-            Line2D(
-                [],
-                [],
-                linestyle="none",
-                marker="o",
-                markerfacecolor=style.TARGET_COLOR,
-                markeredgecolor="black",
-                label="target",
-            )
-        )
+            handles.append(style.start_legend_handle())
+        handles.append(style.target_legend_handle())
         if out.obstacles:
             handles.append(
                 Patch(

@@ -788,28 +788,8 @@ def legend_handles_3d(out: Trajectory3DArtists) -> list[Any]:
             )
         )
     if out.starts is not None or "starts" in out.hidden_markers:
-        handles.append(
-            Line2D(
-                [],
-                [],
-                linestyle="none",
-                marker=style.START_MARKER,
-                markerfacecolor="white",
-                markeredgecolor="black",
-                label="start",
-            )
-        )
-    handles.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker="o",
-            markerfacecolor=style.TARGET_COLOR,
-            markeredgecolor="black",
-            label="target",
-        )
-    )
+        handles.append(style.start_legend_handle())
+    handles.append(style.target_legend_handle())
     if out.obstacles:
         handles.append(
             Patch(

@@ -162,24 +162,8 @@ def write_trap_comparison(
     handles: list[Any] = [
         *style.mode_legend_handles(),
         *style.jump_legend_handles(),
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker=style.START_MARKER,
-            markerfacecolor="white",
-            markeredgecolor="black",
-            label="start",
-        ),
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker="o",
-            markerfacecolor=style.TARGET_COLOR,
-            markeredgecolor="black",
-            label="target",
-        ),
+        style.start_legend_handle(),
+        style.target_legend_handle(),
         Line2D(
             [],
             [],
