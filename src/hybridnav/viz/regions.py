@@ -43,8 +43,33 @@ DEFAULT_RESOLUTION = 260
 StateFactory = Callable[[int, int], Any]
 
 
+class CellGrid:
+    """The cells of a classification grid: centres ``xs`` (columns) and ``ys`` (rows)."""
+
+    xs: NDArray[np.float64]
+    ys: NDArray[np.float64]
+
+    @property
+    def extent(self) -> tuple[float, float, float, float]:
+        """(left, right, bottom, top) of the cells, for ``imshow``."""
+        dx = float(self.xs[1] - self.xs[0]) if self.xs.size > 1 else 1.0
+        dy = float(self.ys[1] - self.ys[0]) if self.ys.size > 1 else 1.0
+        return (
+            float(self.xs[0] - dx / 2),
+            float(self.xs[-1] + dx / 2),
+            float(self.ys[0] - dy / 2),
+            float(self.ys[-1] + dy / 2),
+        )
+
+    def cell(self, point: Sequence[float] | NDArray[np.float64]) -> tuple[int, int]:
+        """The (row, col) of the cell containing a user-frame point."""
+        col = int(np.argmin(np.abs(self.xs - float(point[0]))))
+        row = int(np.argmin(np.abs(self.ys - float(point[1]))))
+        return row, col
+
+
 @dataclass
-class RegionGrid:
+class RegionGrid(CellGrid):
     """The classification of a grid of points around one obstacle.
 
     Arrays are indexed ``[row, col]`` with rows along y (``ys``) and columns along x
@@ -66,24 +91,6 @@ class RegionGrid:
     """J_m membership per mode m (False where not free)."""
     seconds: float = 0.0
     """Wall time spent classifying."""
-
-    @property
-    def extent(self) -> tuple[float, float, float, float]:
-        """(left, right, bottom, top) of the cells, for ``imshow``."""
-        dx = float(self.xs[1] - self.xs[0]) if self.xs.size > 1 else 1.0
-        dy = float(self.ys[1] - self.ys[0]) if self.ys.size > 1 else 1.0
-        return (
-            float(self.xs[0] - dx / 2),
-            float(self.xs[-1] + dx / 2),
-            float(self.ys[0] - dy / 2),
-            float(self.ys[-1] + dy / 2),
-        )
-
-    def cell(self, point: Sequence[float]) -> tuple[int, int]:
-        """The (row, col) of the cell containing a user-frame point."""
-        col = int(np.argmin(np.abs(self.xs - float(point[0]))))
-        row = int(np.argmin(np.abs(self.ys - float(point[1]))))
-        return row, col
 
     def region_at(self, point: Sequence[float]) -> str:
         """The region label of the cell containing a user-frame point."""

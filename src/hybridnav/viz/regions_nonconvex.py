@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from . import _draw, style
 from .nonconvex import PointLike, hit_points, modified_legend_handles, plot_modified_world
-from .regions import _panel_legend, draw_target
+from .regions import CellGrid, _panel_legend, draw_target
 
 if TYPE_CHECKING:
     from hybridnav.control.nonconvex2d import Nonconvex2DParams
@@ -74,7 +74,7 @@ MAX_RESOLUTION = 720
 
 
 @dataclass
-class NonconvexRegionGrid:
+class NonconvexRegionGrid(CellGrid):
     """The classification of a grid of points around one modified obstacle.
 
     Arrays are indexed ``[row, col]`` (rows along ``ys``, columns along ``xs``);
@@ -96,24 +96,6 @@ class NonconvexRegionGrid:
     flow: dict[int, NDArray[np.bool_]] = field(default_factory=dict)
     jump: dict[int, NDArray[np.bool_]] = field(default_factory=dict)
     seconds: float = 0.0
-
-    @property
-    def extent(self) -> tuple[float, float, float, float]:
-        """(left, right, bottom, top) of the cells, for ``imshow``."""
-        dx = float(self.xs[1] - self.xs[0]) if self.xs.size > 1 else 1.0
-        dy = float(self.ys[1] - self.ys[0]) if self.ys.size > 1 else 1.0
-        return (
-            float(self.xs[0] - dx / 2),
-            float(self.xs[-1] + dx / 2),
-            float(self.ys[0] - dy / 2),
-            float(self.ys[-1] + dy / 2),
-        )
-
-    def cell(self, point: PointLike) -> tuple[int, int]:
-        """The (row, col) of the cell containing a user-frame point."""
-        col = int(np.argmin(np.abs(self.xs - float(point[0]))))
-        row = int(np.argmin(np.abs(self.ys - float(point[1]))))
-        return row, col
 
     def region_at(self, point: PointLike) -> str:
         """The region label of the cell containing a user-frame point."""
