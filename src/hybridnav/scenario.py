@@ -1266,13 +1266,9 @@ def parse_scenario(
     return _scenario(doc, file, stem, source, _Checker(file, node))
 
 
-def _scenarios_dir() -> Traversable:
-    return resources.files("hybridnav").joinpath("scenarios")
-
-
-def _shipped() -> dict[str, Traversable]:
-    """Shipped scenario files by name (the file stem)."""
-    d = _scenarios_dir()
+def shipped_yaml_files(folder: str) -> dict[str, Traversable]:
+    """The YAML files shipped in the package folder ``folder``, by name (the file stem)."""
+    d = resources.files("hybridnav").joinpath(folder)
     if not d.is_dir():
         return {}
     return {
@@ -1280,6 +1276,11 @@ def _shipped() -> dict[str, Traversable]:
         for f in d.iterdir()
         if f.is_file() and f.name.endswith((".yaml", ".yml"))
     }
+
+
+def _shipped() -> dict[str, Traversable]:
+    """Shipped scenario files by name (the file stem)."""
+    return shipped_yaml_files("scenarios")
 
 
 def shipped_scenario_path(name: str) -> Traversable | None:

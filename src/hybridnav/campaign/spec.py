@@ -25,7 +25,6 @@ import hashlib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -35,7 +34,14 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from hybridnav.campaign.kinds import KindParams, world_kind, world_kind_names
 from hybridnav.errors import ParameterError, ScenarioError
-from hybridnav.scenario import FrozenMapping, _line_of, _read_yaml, _schema_error, dotted
+from hybridnav.scenario import (
+    FrozenMapping,
+    _line_of,
+    _read_yaml,
+    _schema_error,
+    dotted,
+    shipped_yaml_files,
+)
 
 __all__ = [
     "Campaign",
@@ -501,19 +507,9 @@ def parse_campaign(
     return campaign
 
 
-def _campaigns_dir() -> Traversable:
-    return resources.files("hybridnav").joinpath("campaigns")
-
-
 def _shipped() -> dict[str, Traversable]:
-    d = _campaigns_dir()
-    if not d.is_dir():
-        return {}
-    return {
-        f.name.rsplit(".", 1)[0]: f
-        for f in d.iterdir()
-        if f.is_file() and f.name.endswith((".yaml", ".yml"))
-    }
+    """Shipped campaign files by name (the file stem)."""
+    return shipped_yaml_files("campaigns")
 
 
 def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
