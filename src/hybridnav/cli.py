@@ -173,23 +173,28 @@ def _load(arg: str) -> Scenario:
     return load_scenario(arg)
 
 
-def _summary(result_json: Mapping[str, Any]) -> str:
-    """The human summary of a run: one row per start, then one line for all."""
-    runs = list(result_json.get("runs", []))
-    headers = ["#", "start", "status", "time [s]", "jumps", "min clearance [m]", "path length [m]"]
+def _runs_table(runs: Sequence[Mapping[str, Any]], count: str, path_header: str) -> str:
+    """One row per start: start, status, time, ``count`` (a key of each run), min
+    clearance and path length."""
+    headers = ["#", "start", "status", "time [s]", count, "min clearance [m]", path_header]
     rows = [
         [
             str(i),
             _fmt(r.get("start"), 4),
             str(r.get("status")),
             _fmt(r.get("time"), 5),
-            _fmt(r.get("jumps")),
+            _fmt(r.get(count)),
             _fmt(r.get("min_clearance"), 4),
             _fmt(r.get("path_length"), 5),
         ]
         for i, r in enumerate(runs)
     ]
-    right = [True, False, False, True, True, True, True]
+    return _table(headers, rows, [True, False, False, True, True, True, True])
+
+
+def _summary(result_json: Mapping[str, Any]) -> str:
+    """The human summary of a run: one row per start, then one line for all."""
+    runs = list(result_json.get("runs", []))
     reached = sum(1 for r in runs if r.get("reached"))
     collided = sum(1 for r in runs if r.get("collided"))
     tail = (
@@ -197,7 +202,7 @@ def _summary(result_json: Mapping[str, Any]) -> str:
         f"{collided} collision{'s' if collided != 1 else ''}, "
         f"min clearance {_fmt(result_json.get('min_clearance'), 4)} m"
     )
-    return _table(headers, rows, right) + "\n" + tail
+    return _runs_table(runs, "jumps", "path length [m]") + "\n" + tail
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -491,27 +496,13 @@ def _cmd_sim(args: argparse.Namespace) -> int:
 def _sim_summary(result_json: Mapping[str, Any]) -> str:
     """The table of ``hybridnav sim``: one row per start, then one line for all."""
     runs = list(result_json.get("runs", []))
-    headers = ["#", "start", "status", "time [s]", "contacts", "min clearance [m]", "path [m]"]
-    rows = [
-        [
-            str(i),
-            _fmt(r.get("start"), 4),
-            str(r.get("status")),
-            _fmt(r.get("time"), 5),
-            _fmt(r.get("contacts")),
-            _fmt(r.get("min_clearance"), 4),
-            _fmt(r.get("path_length"), 5),
-        ]
-        for i, r in enumerate(runs)
-    ]
-    right = [True, False, False, True, True, True, True]
     reached = sum(1 for r in runs if r.get("reached"))
     tail = (
         f"{result_json.get('scenario')} (physics): {reached}/{len(runs)} reached the target, "
         f"{result_json.get('contacts')} contacts, "
         f"min clearance {_fmt(result_json.get('min_clearance'), 4)} m"
     )
-    return _table(headers, rows, right) + "\n" + tail
+    return _runs_table(runs, "contacts", "path [m]") + "\n" + tail
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
