@@ -52,6 +52,80 @@ def test_fig4_19_world_is_refused_map_based_and_accepted_from_a_lidar() -> None:
         parse_scenario(forced, "fig4-19-strict.yaml")
 
 
+def test_fig4_19_crosses_the_gap_in_avoidance_with_the_ring_wedged() -> None:
+    """Fig. 4.19 / §4.6.2: O1 and O2 are closer than 2α, the reshaping (4.4) leaves them
+    two modified obstacles, and from a LiDAR the robot moves across the gap between them
+    in obstacle-avoidance mode, the virtual ring touching both (its projection is onto
+    the arc Y (4.41), unique), then reaches the target without collision.
+
+    The gap is defined from the geometry alone: the points within α of both O1 and O2.
+    The ring's state at each sample is recomputed from the scan the controller saw there.
+    """
+    import shapely
+
+    from hybridnav.control.nonconvex2d import reshaped_world
+    from hybridnav.perception.ring2d import RingScanPerception, ring_center
+    from hybridnav.perception.scan2d import ScanPerception, SimulatedScanPerception
+    from hybridnav.runner import perception_for
+
+    scenario = load_scenario("fig4-19")
+    o1, o2 = (shapely.Polygon(o.vertices) for o in scenario.world.obstacles)
+    alpha = scenario.controller_params["alpha"]
+    assert o1.distance(o2) < 2.0 * alpha
+    assert len(reshaped_world(scenario.world, alpha).obstacles) == 2  # O^M_W not connected
+
+    result = run_scenario(scenario)
+    assert result.all_reached and not result.any_collision
+    run = result.runs[0]
+    p = run.params
+    assert run.min_clearance >= p.rs - 1e-3 * p.alpha
+    per = perception_for(scenario, p, 0)
+    assert isinstance(per, SimulatedScanPerception)
+    ring = per.perception
+    assert isinstance(ring, RingScanPerception)
+    assert math.isclose(ring.vr, p.ra + p.gamma)  # (4.40)
+
+    in_gap = [
+        (x, int(m))
+        for x, m in zip(run.arc.x, run.arc.m, strict=True)
+        if o1.distance(shapely.Point(x)) < alpha and o2.distance(shapely.Point(x)) < alpha
+    ]
+    assert len(in_gap) >= 20, len(in_gap)
+    # the whole passage of the gap is made in obstacle-avoidance mode, in one direction
+    assert {m for _, m in in_gap} == {p.direction}
+    raw = ScanPerception(p.r, p.rs, p.gamma)  # Π(x, O_W) from the scan, without the ring
+    wedged = []
+    ring_pi = []
+    raw_pi = []
+    for x, _ in in_gap:
+        obs = per.observe(x)
+        scan = per.last_scan
+        assert scan is not None
+        c, contacts, _ = ring_center(
+            scan, x, ring.vr, tolerance=ring.tie, ranges=ring.smoothed(scan)
+        )
+        if contacts == 2:
+            wedged.append(c)
+        ring_pi.append((obs.px, obs.py))
+        r = raw.observe_scan(scan, x)
+        raw_pi.append((r.px, r.py))
+    assert len(wedged) >= 5, len(wedged)
+    # Assumption 4.2 fails here: across the gap the closest point of O_W jumps from O1 to
+    # O2 between two samples 1 cm apart; the projection the controller uses (onto the
+    # ring's arc Y where it is wedged) moves along without a jump
+    raw_step = np.linalg.norm(np.diff(np.array(raw_pi), axis=0), axis=1).max()
+    ring_step = np.linalg.norm(np.diff(np.array(ring_pi), axis=0), axis=1).max()
+    assert raw_step > 0.8 * o1.distance(o2), raw_step
+    assert ring_step < 0.2, ring_step
+    # wedged between the two: the ring ∂B_vr(c) touches O1 and O2 (up to the beam spacing)
+    for c in wedged:
+        pt = shapely.Point(c)
+        assert abs(o1.distance(pt) - ring.vr) < 0.02 and abs(o2.distance(pt) - ring.vr) < 0.02
+    d1 = [o1.distance(shapely.Point(x)) for x, _ in in_gap]
+    d2 = [o2.distance(shapely.Point(x)) for x, _ in in_gap]
+    assert d1[0] < d2[0] and d1[-1] > d2[-1]  # it crossed from O1's side to O2's
+
+
 @pytest.mark.parametrize("name", CHAPTER4)
 def test_scenario_passes_check(name: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check", name]) == 0

@@ -106,7 +106,8 @@ CHAPTERS: dict[str, tuple[FigureJob, ...]] = {
             "4.19",
             "fig4-19",
             "from a LiDAR, two obstacles closer than 2α that the reshaping does not fuse "
-            "(Assumption 4.2 fails; a map-based run is refused)",
+            "(Assumption 4.2 fails; a map-based run is refused); the robot crosses the gap "
+            "in avoidance mode with the virtual ring touching both obstacles",
         ),
         FigureJob(
             "U-trap",
