@@ -6,6 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+from numpy.typing import NDArray
 
 from hybridnav.geometry import Box, Polygon, Scene2D
 from hybridnav.geometry.reshaping import reshape
@@ -142,3 +145,96 @@ def test_gap_narrower_than_the_ring_gives_the_raw_answer() -> None:
     assert status == 3
     raw = ScanPerception(0.3, 0.1, 0.3).observe_scan(scan, x)
     assert PER.observe_scan(scan, x) == raw
+
+
+def _reference_center(
+    qx: NDArray[np.float64], qy: NDArray[np.float64], x: NDArray[np.float64], vr: float,
+    tol: float,
+) -> tuple[float, NDArray[np.float64] | None]:
+    """Π(x, C) by plain enumeration, in numpy: every radial point λ_j + vr (x − λ_j)/r_j
+    and both crossings of every pair of circles ∂B_vr(λ_i), ∂B_vr(λ_j); the nearest one
+    at distance ≥ vr − tol from every return (inf, None when none is nearer than vr)."""
+    lam = np.c_[qx, qy]
+    r = np.hypot(qx - x[0], qy - x[1])
+    cand = [lam + vr * (x - lam) / r[:, None]]
+    i, j = np.triu_indices(len(qx), 1)
+    d = lam[j] - lam[i]
+    dd = np.einsum("ij,ij->i", d, d)
+    ok = (dd > 0.0) & (dd < 4.0 * vr * vr)
+    i, j, d, dd = i[ok], j[ok], d[ok], dd[ok]
+    mid = 0.5 * (lam[i] + lam[j])
+    perp = np.c_[-d[:, 1], d[:, 0]] * (np.sqrt(vr * vr - 0.25 * dd) / np.sqrt(dd))[:, None]
+    cand += [mid + perp, mid - perp]
+    c = np.concatenate(cand)
+    t = np.hypot(c[:, 0] - x[0], c[:, 1] - x[1])
+    keep = t < vr
+    c, t = c[keep], t[keep]
+    order = np.argsort(t)
+    lim2 = (vr - tol) ** 2
+    for s in range(0, len(order), 256):  # nearest first, in chunks
+        idx = order[s : s + 256]
+        gap2 = ((c[idx, None, :] - lam[None, :, :]) ** 2).sum(axis=2).min(axis=1)
+        good = np.flatnonzero(gap2 >= lim2)
+        if len(good):
+            return float(t[idx[good[0]]]), c[idx[good[0]]]
+    return math.inf, None
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    beta=st.floats(0.5, 3.0),
+    psi=st.floats(-math.pi, math.pi),
+    reach=st.floats(0.05, 1.1),
+    w=st.floats(-1.3, 1.3),
+    vr=st.floats(0.3, 0.8),
+    tol=st.sampled_from([1e-3, 5e-3]),
+    res=st.sampled_from([1.0, 2.0]),
+    box=st.none() | st.tuples(st.floats(-1.2, 1.2), st.floats(-1.2, 1.2), st.floats(0.05, 0.5)),
+    heading=st.floats(-math.pi, math.pi),
+)
+def test_kernel_matches_plain_enumeration_in_corners(
+    beta: float, psi: float, reach: float, w: float, vr: float, tol: float, res: float,
+    box: tuple[float, float, float] | None, heading: float,
+) -> None:
+    """In a concave corner of any opening β (and with a box near it, for a third
+    contact), the kernel's c* is admissible and as near x as the nearest admissible
+    radial point or crossing, found by enumerating them all."""
+    ang = np.linspace(0.0, beta - 2.0 * math.pi, 12)  # the obstacle outside the wedge
+    rot = np.array([[math.cos(psi), -math.sin(psi)], [math.sin(psi), math.cos(psi)]])
+    pts = np.r_[[[0.0, 0.0]], 5.0 * np.c_[np.cos(ang), np.sin(ang)]] @ rot.T
+    shapes: list[Polygon | Box] = [Polygon(pts)]
+    if box is not None:
+        shapes.append(Box((box[0], box[1]), (box[0] + box[2], box[1] + box[2])))
+    scene = Scene2D(shapes)
+    # x at reach·vr from where a ring of radius vr sits wedged in the bare corner, towards it
+    bis = psi + 0.5 * beta
+    c0 = vr / math.sin(0.5 * beta) * np.array((math.cos(bis), math.sin(bis)))
+    x = c0 + reach * vr * np.array((math.cos(bis + math.pi + w), math.sin(bis + math.pi + w)))
+    assume(0.01 < scene.clearance(*x) < vr)
+    scan = Lidar2D(range=3.0, resolution_deg=res).scan(scene, x, heading)
+    rr = np.ascontiguousarray(scan.ranges)
+    cx, cy, contacts, status = _ring_center_kernel(
+        rr, scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max,
+        float(x[0]), float(x[1]), heading, vr, tol,
+    )
+    th = heading + scan.angle_min + np.arange(len(rr)) * scan.angle_increment
+    ok = np.isfinite(rr) & (rr >= scan.range_min) & (rr <= scan.range_max) & (rr < 2 * vr)
+    qx = x[0] + rr[ok] * np.cos(th[ok])
+    qy = x[1] + rr[ok] * np.sin(th[ok])
+    t_ref, _ = _reference_center(qx, qy, x, vr, tol)
+    event(f"status {status}")
+    if status == 1:
+        assert contacts == 1
+        # (4.42): the radial point of the nearest return, admissible, hence optimal (a
+        # point at vr − tol from every return is at least vr − tol − d(x, O_W) from x)
+        t_442 = vr - rr[ok].min()
+        assert math.hypot(cx - x[0], cy - x[1]) == pytest.approx(t_442, abs=1e-9)
+        assert t_442 - tol - 1e-9 <= t_ref <= t_442 + 1e-9
+        return
+    assert status in (2, 3)
+    assert (status == 3) == (t_ref == math.inf)
+    if status == 2:
+        assert contacts == 2
+        gap = np.hypot(qx - cx, qy - cy).min()
+        assert gap >= vr - tol - 1e-9
+        assert abs(math.hypot(cx - x[0], cy - x[1]) - t_ref) <= 0.01

@@ -143,6 +143,16 @@ def _crossing(
     return (True, p2x, p2y)
 
 
+_SQ_MARGIN = 1e-9
+"""Relative margin under which a comparison of squared distances is left to math.hypot:
+rounding moves either side by a few 1e-16, so a test decided outside it is exact."""
+
+_ABS_SLACK = 1e-12
+"""Absolute slack (m²) on the differences of squared distances in the bisector bounds."""
+
+_WIN_SLACK = 1e-6
+"""Slack on the cosines of :func:`_window_swallowed` (far above their rounding)."""
+
 _FEATURE_COS = math.cos(math.radians(15.0))
 """A return where the scanned boundary turns by more than 15° (or ends) is a feature."""
 
@@ -204,15 +214,18 @@ def _nearest_uncovered(
     x2: float,
     vr: float,
     tol: float,
+    lo_j: NDArray[np.float64],
+    hi_j: NDArray[np.float64],
 ) -> tuple[bool, float, float]:
-    """The point of ∂B_vr(λ_k) nearest x that no other disk B_{vr−tol}(λ_j) covers."""
+    """The point of ∂B_vr(λ_k) nearest x that no other disk B_{vr−tol}(λ_j) covers.
+    ``lo_j`` and ``hi_j`` are work buffers of length ≥ m."""
     ax = x1 - qx[k]
     ay = x2 - qy[k]
     ra_ = math.hypot(ax, ay)
     phi = math.atan2(ay, ax) if ra_ > 0.0 else 0.0
     rc = vr - tol
-    lo_j = np.empty(m)
-    hi_j = np.empty(m)
+    # disks farther than vr + rc (by a margin far above rounding) miss circle k: c ≥ 1
+    far2 = (vr + rc) ** 2 * (1.0 + _SQ_MARGIN)
     n = 0
     for j in range(m):
         if j == k:
@@ -220,7 +233,7 @@ def _nearest_uncovered(
         dx = qx[j] - qx[k]
         dy = qy[j] - qy[k]
         dd = dx * dx + dy * dy
-        if dd == 0.0:
+        if dd == 0.0 or (rc > 0.0 and dd > far2):
             continue
         dl = math.sqrt(dd)
         # circle k's points inside disk j: cos(θ − ψ) > (vr² + D² − rc²)/(2 vr D)
@@ -230,8 +243,14 @@ def _nearest_uncovered(
         if c <= -1.0:
             return (False, math.nan, math.nan)
         w = math.acos(c)
-        dpsi = math.atan2(dy, dx) - phi
-        dpsi = (dpsi + math.pi) % _TWO_PI - math.pi
+        # (dpsi + π) mod 2π − π, the branches giving the same bits as Python's % on
+        # (−π, 3π): fmod is exact there and so are the subtractions (Sterbenz)
+        v = math.atan2(dy, dx) - phi + math.pi
+        if v < 0.0:
+            v += _TWO_PI
+        elif v >= _TWO_PI:
+            v -= _TWO_PI
+        dpsi = v - math.pi
         lo_j[n] = dpsi - w
         hi_j[n] = dpsi + w
         n += 1
@@ -263,6 +282,54 @@ def _nearest_uncovered(
     # the nearer end of the covered arc (the distance to x grows with |θ|)
     th = phi + (lo if -lo < hi else hi)
     return (True, qx[k] + vr * math.cos(th), qy[k] + vr * math.sin(th))
+
+
+@njit(cache=True)
+def _window_swallowed(
+    k: int,
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    m: int,
+    x1: float,
+    x2: float,
+    vr: float,
+    tol: float,
+    cwin: float,
+    swin: float,
+) -> bool:
+    """Some disk B_{vr−tol}(λ_j) covers the whole arc |θ| ≤ acos(cwin) (sine ``swin``)
+    of ∂B_vr(λ_k) around the direction to x, or all of the circle — decided with a
+    slack, so True is certain.  Then the covered arc of :func:`_nearest_uncovered`
+    contains that window and its nearer end lies outside it (or there is none)."""
+    ax = x1 - qx[k]
+    ay = x2 - qy[k]
+    ra_ = math.sqrt(ax * ax + ay * ay)
+    if ra_ == 0.0:
+        return False
+    rc = vr - tol
+    far2 = (vr + rc) ** 2 * (1.0 + _SQ_MARGIN)
+    for off in range(1, m):  # outwards from k: a neighbour's disk usually does it
+        for j in (k + off, k - off):
+            if j < 0 or j >= m:
+                continue
+            dx = qx[j] - qx[k]
+            dy = qy[j] - qy[k]
+            dd = dx * dx + dy * dy
+            if dd == 0.0 or (rc > 0.0 and dd > far2):
+                continue
+            dl = math.sqrt(dd)
+            c = (vr * vr + dd - rc * rc) / (2.0 * vr * dl)  # as in _nearest_uncovered
+            if c <= -1.0:
+                return True
+            if c >= cwin - _WIN_SLACK:
+                continue  # the arc of disk j is not wider than the window
+            # the arc |θ − ψ_j| < acos(c) holds the window iff cos ψ_j > cos(acos(c) − θw)
+            cpsi = (ax * dx + ay * dy) / (ra_ * dl)
+            if cpsi > c * cwin + math.sqrt(max(0.0, 1.0 - c * c)) * swin + _WIN_SLACK:
+                return True
+        if k + off >= m and k - off < 0:
+            break
+    return False
 
 
 @njit(cache=True)
@@ -426,10 +493,21 @@ def _ring_center_kernel(
     # 1b) Where the scanned boundary ends or turns sharply (a convex corner, the edge
     # of a gap) a circle keeps a long uncovered arc that the offset points miss: its
     # nearest uncovered point exactly.
+    lo_buf = np.empty(m)
+    hi_buf = np.empty(m)
     for k in range(m):
         if abs(vr - qr[k]) >= best or not _is_feature(k, qx, qy, qi, m):
             continue
-        ok, px, py = _nearest_uncovered(k, qx, qy, m, x1, x2, vr, tol)
+        # the points of the circle nearer x than best: |θ| < acos(cwin) (law of cosines,
+        # widened by a slack); when one disk covers all of them, nothing here beats best
+        if best < math.inf and qr[k] > 0.0:
+            cwin = (qr[k] * qr[k] + vr * vr - best * best) / (2.0 * qr[k] * vr) - _WIN_SLACK
+            if cwin > -1.0:
+                cwin = min(cwin, 1.0)
+                swin = math.sqrt(1.0 - cwin * cwin)
+                if _window_swallowed(k, qx, qy, m, x1, x2, vr, tol, cwin, swin):
+                    continue
+        ok, px, py = _nearest_uncovered(k, qx, qy, m, x1, x2, vr, tol, lo_buf, hi_buf)
         if ok:
             t = math.hypot(px - x1, py - x2)
             if t < best:
@@ -440,31 +518,90 @@ def _ring_center_kernel(
     # circle (all were tried above) or a vertex of ∂C, a crossing of two circles
     # through its neighbourhood: try the crossings of the circles passing within
     # _REFINE_RADIUS of the best point found.
+    # The tests below decide on squared distances when they are clear by a relative
+    # margin _SQ_MARGIN (far above rounding), and fall back to math.hypot (the exact
+    # decision) only near the boundary: the same decisions, without a hypot per pair.
     if best < math.inf:
         near = np.empty(m, dtype=np.int64)
         ns = 0
+        r_lo = (vr - _REFINE_RADIUS) ** 2 * (1.0 - _SQ_MARGIN) if vr > _REFINE_RADIUS else 0.0
+        r_hi = (vr + _REFINE_RADIUS) ** 2 * (1.0 + _SQ_MARGIN)
         for k in range(m):
-            if abs(math.hypot(qx[k] - bx, qy[k] - by) - vr) <= _REFINE_RADIUS:
+            dx = qx[k] - bx
+            dy = qy[k] - by
+            dd = dx * dx + dy * dy
+            if dd < r_lo or dd > r_hi:
+                continue
+            if abs(math.hypot(dx, dy) - vr) <= _REFINE_RADIUS:
                 near[ns] = k
                 ns += 1
         cbx = bx
         cby = by
+        rr2 = (2.0 * _REFINE_RADIUS) ** 2
+        rr2_lo = rr2 * (1.0 - _SQ_MARGIN)
+        rr2_hi = rr2 * (1.0 + _SQ_MARGIN)
+        b2_lo = best * best * (1.0 - _SQ_MARGIN)
+        b2_hi = best * best * (1.0 + _SQ_MARGIN)
+        # A crossing of circles i and j lies on the bisector of λ_i λ_j, and a point p0
+        # is |ρ_j² − ρ_i²| / (2‖λ_j − λ_i‖) from that line (ρ = ‖λ − p0‖): a pair whose
+        # bisector passes farther than 2·_REFINE_RADIUS from the best point (p0 = cb),
+        # or farther than best from x (p0 = x, ρ = r), is skipped before its crossing
+        # is computed (with a slack far above rounding, so no decision changes).
+        rho2 = np.empty(ns)
+        r2 = np.empty(ns)
         for a in range(ns):
             i = near[a]
+            rho2[a] = (qx[i] - cbx) ** 2 + (qy[i] - cby) ** 2
+            r2[a] = qr[i] * qr[i]
+        g16 = 16.0 * _REFINE_RADIUS * _REFINE_RADIUS * (1.0 + _SQ_MARGIN)
+        for a in range(ns):
+            i = near[a]
+            # every point of circle i is at least |vr − r_i| from x
+            if abs(vr - qr[i]) > best * (1.0 + _SQ_MARGIN):
+                continue
             for b2 in range(a + 1, ns):
                 j = near[b2]
+                dx = qx[j] - qx[i]
+                dy = qy[j] - qy[i]
+                dd = dx * dx + dy * dy
+                dg = abs(rho2[b2] - rho2[a]) - _ABS_SLACK
+                if dg > 0.0 and dg * dg > g16 * dd:
+                    continue
+                dt = abs(r2[b2] - r2[a]) - _ABS_SLACK
+                if dt > 0.0 and dt * dt > 4.0 * b2_hi * dd:
+                    continue
                 ok, px, py = _crossing(qx[i], qy[i], qx[j], qy[j], vr, cbx, cby)
                 if not ok:
                     continue
-                t = math.hypot(px - x1, py - x2)
-                if t >= best or math.hypot(px - cbx, py - cby) > 2.0 * _REFINE_RADIUS:
+                ex_ = px - x1
+                ey_ = py - x2
+                t2 = ex_ * ex_ + ey_ * ey_
+                if t2 > b2_hi:
+                    continue  # t ≥ best
+                gx = px - cbx
+                gy = py - cby
+                g2 = gx * gx + gy * gy
+                if g2 > rr2_hi:
                     continue
+                if g2 >= rr2_lo and math.hypot(gx, gy) > 2.0 * _REFINE_RADIUS:
+                    continue
+                if t2 >= b2_lo:
+                    t = math.hypot(ex_, ey_)
+                    if t >= best:
+                        continue
+                if 0 <= hint < m:
+                    hx = px - qx[hint]
+                    hy = py - qy[hint]
+                    if hx * hx + hy * hy < lim2:
+                        continue  # the last violator cuts this crossing too
                 hint = _violator(px, py, qx, qy, m, lim2, hint, i)
                 if hint < 0:
-                    best = t
+                    best = math.hypot(ex_, ey_)
                     bx = px
                     by = py
                     hint = 0
+                    b2_lo = best * best * (1.0 - _SQ_MARGIN)
+                    b2_hi = best * best * (1.0 + _SQ_MARGIN)
     if not best < vr:
         return (math.nan, math.nan, 0, 3)
     cx = bx
@@ -494,9 +631,12 @@ def _arc_segment_distance(
     n = ranges.shape[0]
     ang = np.empty(n)
     m = 0
+    # a return farther from x than ‖x − c‖ + vr + tol (by a margin far above rounding)
+    # cannot be a contact: skip it before the trigonometry
+    rfar = (math.hypot(x1 - cx, x2 - cy) + vr + tol) * (1.0 + _SQ_MARGIN)
     for i in range(n):
         r = ranges[i]
-        if not (math.isfinite(r) and rmin <= r <= rmax):
+        if not (math.isfinite(r) and rmin <= r <= rmax) or r > rfar:
             continue
         th = angle_min + i * inc + heading
         qx = x1 + r * math.cos(th) - cx
