@@ -589,27 +589,27 @@ def _admissibility(
     rb: RollingBallCheck | None = None
     d_m = math.nan
     rw: ReshapedWorld | None = None
-    if lazy and reasons:
-        pass  # the scan only needs to know that α fails
-    elif n_alpha:
-        rw = reshaped
-        if rw is None:
-            rw = reshape_with(world, a, quad_segs, union, w_alpha)
-        rb = check_assumption_4_2(rw, spacing, rel_tol)
-        why = rb.reason(rw)
-        if why is not None:
-            reasons.append(why)
-        d_m = rw.target_distance
-        if not d_m > r:
+    # a lazy check (the α scan) only needs to know that α fails
+    if not (lazy and reasons):
+        if n_alpha:
+            rw = reshaped
+            if rw is None:
+                rw = reshape_with(world, a, quad_segs, union, w_alpha)
+            rb = check_assumption_4_2(rw, spacing, rel_tol)
+            why = rb.reason(rw)
+            if why is not None:
+                reasons.append(why)
+            d_m = rw.target_distance
+            if not d_m > r:
+                reasons.append(
+                    f"the target is not in the interior of V_ra: d(0, O^M) = {d_m:.4g} ≤ "
+                    f"ra = {r:g} for α = {a:g}"
+                )
+        else:
             reasons.append(
-                f"the target is not in the interior of V_ra: d(0, O^M) = {d_m:.4g} ≤ "
-                f"ra = {r:g} for α = {a:g}"
+                f"Assumption 4.2 cannot be checked for α = {a:g}: W_α is empty, there is no "
+                f"modified free space"
             )
-    else:
-        reasons.append(
-            f"Assumption 4.2 cannot be checked for α = {a:g}: W_α is empty, there is no "
-            f"modified free space"
-        )
     a42 = None if rb is None else rb.ok
     return Admissibility(
         alpha=a,
