@@ -16,6 +16,7 @@ equation to machine precision (no tessellation).  ``mesh`` tessellates for plots
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import TypeAlias
 
@@ -227,7 +228,7 @@ def _ray(scene: FloatArray, origin: ArrayLike, direction: ArrayLike) -> float:
     return float(out[0])
 
 
-class _Obstacle3D:
+class _Obstacle3D(ABC):
     """Queries shared by every 3D obstacle shape, answered by the scene kernels on a
     one-obstacle packed scene (``_solo``) built from the shape's record."""
 
@@ -272,8 +273,9 @@ class _Obstacle3D:
             raise ValueError("support direction must be non-zero")
         return self._support(uu)
 
-    def _support(self, u: FloatArray) -> FloatArray:  # pragma: no cover - overridden
-        raise NotImplementedError
+    @abstractmethod
+    def _support(self, u: FloatArray) -> FloatArray:
+        """A support point for a checked, non-zero u (each shape defines it)."""
 
     @property
     def size(self) -> float:

@@ -21,6 +21,7 @@ scenario families (parameter rules and defaults) are in
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any
 
@@ -63,7 +64,7 @@ class BaselineParams:
     r: float
 
 
-class SingleModeController:
+class SingleModeController(ABC):
     """Flow everywhere, never jump: the hybrid interface of a classical feedback law."""
 
     def initial_state(self) -> BaselineState:
@@ -72,8 +73,9 @@ class SingleModeController:
     def mode(self, q: Any) -> int:
         return 0
 
+    @abstractmethod
     def flow(self, x: NDArray[np.float64], q: Any, obs: Any) -> tuple[float, float]:
-        raise NotImplementedError
+        """u = the baseline's feedback law at x (each baseline defines it)."""
 
     def in_flow_set(self, x: NDArray[np.float64], q: Any, obs: Any) -> bool:
         return True
