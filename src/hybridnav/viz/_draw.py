@@ -241,6 +241,20 @@ def workspace_frame(ws_geom: Any, bounds: tuple[float, float, float, float]) -> 
     return big.difference(ws_geom)
 
 
+def label_obstacle(ax: Axes, geom: Any, i: int, offset: FloatArray, fontsize: float = 9) -> None:
+    """Write O_{i+1} in white inside the shapely geometry ``geom`` (shifted by offset)."""
+    p = geom.representative_point()
+    ax.annotate(
+        rf"$\mathcal{{O}}_{{{i + 1}}}$",
+        (p.x + offset[0], p.y + offset[1]),
+        ha="center",
+        va="center",
+        fontsize=fontsize,
+        color="white",
+        zorder=1.2,
+    )
+
+
 def place_legend(ax: Axes, handles: list[Any], where: str, ncol: int = 3) -> Any:
     """A legend below the axes (``"below"``, ``ncol`` columns), right of them
     (``"right"``) or inside at the best place (``"inside"``); constrained layout makes

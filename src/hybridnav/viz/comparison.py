@@ -144,16 +144,7 @@ def draw_world(
                 zorder=1.5,
             )
         if label_obstacles:
-            p = geom.representative_point()
-            ax.annotate(
-                rf"$\mathcal{{O}}_{{{i + 1}}}$",
-                (p.x + off[0], p.y + off[1]),
-                ha="center",
-                va="center",
-                fontsize=8,
-                color="white",
-                zorder=1.2,
-            )
+            _draw.label_obstacle(ax, geom, i, off, fontsize=8)
     ax.plot(
         [off[0]],
         [off[1]],

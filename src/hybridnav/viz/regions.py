@@ -333,7 +333,7 @@ def plot_region_map(
             *style.region_legend_handles(tuple(present)),
             *ext_handles,
             *style.layer_legend_handles(("ra", "ra+gamma")),
-            *([_target_handle()] if target_in else []),
+            *([style.target_legend_handle()] if target_in else []),
         ]
         _panel_legend(ax, handles, legend, "left")
 
@@ -359,7 +359,7 @@ def plot_region_map(
             handles = [
                 *style.set_legend_handles(),
                 *style.layer_legend_handles(layers),
-                *([_target_handle()] if target_in else []),
+                *([style.target_legend_handle()] if target_in else []),
             ]
             _panel_legend(axs[1], handles, legend, "right")
     return g
@@ -384,18 +384,6 @@ def _panel_legend(ax: Axes, handles: list[Any], where: str, side: str) -> None:
         fig.legend(loc="outside lower left", **kwargs)
     else:
         fig.legend(loc="outside lower right", **kwargs)
-
-
-def _target_handle() -> Line2D:
-    return Line2D(
-        [],
-        [],
-        linestyle="none",
-        marker="o",
-        markerfacecolor=style.TARGET_COLOR,
-        markeredgecolor="black",
-        label="target",
-    )
 
 
 def _decorate(

@@ -352,7 +352,7 @@ def plot_nonconvex_region_map(
                 for n in dict.fromkeys(present)
             ],
             *_world_handles(region_layers),
-            *([_target_handle()] if target_in else []),
+            *([style.target_legend_handle()] if target_in else []),
         ]
         _panel_legend(ax, handles, legend, "left")
 
@@ -378,7 +378,7 @@ def plot_nonconvex_region_map(
                 *set_legend_handles(),
                 *_world_handles(set_layers)[1:],
                 *_hit_handles(),
-                *([_target_handle()] if target_in else []),
+                *([style.target_legend_handle()] if target_in else []),
             ]
             _panel_legend(axs[1], handles, legend, "right")
     return g
@@ -438,18 +438,6 @@ def _hit_handles() -> list[Any]:
             [], [], color="black", linestyle=":", linewidth=1.0, label=r"$\|x\| = \|h\| - \epsilon$"
         ),
     ]
-
-
-def _target_handle() -> Line2D:
-    return Line2D(
-        [],
-        [],
-        linestyle="none",
-        marker="o",
-        markerfacecolor=style.TARGET_COLOR,
-        markeredgecolor="black",
-        label="target",
-    )
 
 
 def _decorate(

@@ -362,16 +362,7 @@ def plot_virtual_ring(
         zorder=1.5,
     )
     for i, ob in enumerate(world.obstacles):
-        p = ob.to_shapely().representative_point()
-        ax.annotate(
-            rf"$\mathcal{{O}}_{{{i + 1}}}$",
-            (p.x + off[0], p.y + off[1]),
-            ha="center",
-            va="center",
-            fontsize=9,
-            color="white",
-            zorder=1.2,
-        )
+        _draw.label_obstacle(ax, ob.to_shapely(), i, off)
     out = VirtualRingArtists(positions=ring_positions(world, alpha, n_single))
     for pos in out.positions:
         color = MULTI_RING_COLOR if pos.multiple else RING_COLOR

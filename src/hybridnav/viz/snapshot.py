@@ -637,17 +637,7 @@ def _handles(out: SnapshotArtists, r: float, ra: float, gamma: float, rs: float)
             **style.LAYER_STYLES["ra+gamma"],
         ),
     ]
-    h.append(
-        Line2D(
-            [],
-            [],
-            linestyle="none",
-            marker="o",
-            markerfacecolor=style.TARGET_COLOR,
-            markeredgecolor="black",
-            label="target",
-        )
-    )
+    h.append(style.target_legend_handle())
     return h
 
 

@@ -149,16 +149,7 @@ def plot_trajectories(
                 lc.set_gid(f"layer-{key}-{i}")
                 out.layers[key].append(lc)
         if label_obstacles:
-            p = geom.representative_point()
-            ax.annotate(
-                rf"$\mathcal{{O}}_{{{i + 1}}}$",
-                (p.x + off[0], p.y + off[1]),
-                ha="center",
-                va="center",
-                fontsize=9,
-                color="white",
-                zorder=1.2,
-            )
+            _draw.label_obstacle(ax, geom, i, off)
 
     starts: list[np.ndarray] = []
     for k, run in enumerate(runs):
