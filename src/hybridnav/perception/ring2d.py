@@ -387,7 +387,6 @@ def _exhaustive(
     return (bx, by, 0, 2)
 
 
-
 @njit(cache=True)
 def _ring_center_kernel(
     ranges: NDArray[np.float64],
