@@ -69,8 +69,9 @@ def test_run_metrics_and_json_shape() -> None:
     assert set(d) == {"scenario", "all_reached", "any_collision", "min_clearance", "runs"}
     assert set(d["runs"][0]) == {
         "start", "status", "reached", "collided", "final_distance", "min_clearance",
-        "time", "jumps", "path_length", "steps", "wall_time_s",
+        "time", "jumps", "path_length", "steps", "wall_time_s", "termination",
     }
+    assert d["runs"][0]["termination"] == "reached"
     assert d["all_reached"] is True and d["any_collision"] is False
     assert res.all_ok
 

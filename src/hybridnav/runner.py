@@ -15,6 +15,7 @@ from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, solver_co
 from hybridnav.control.registry import ControllerFamily, family
 from hybridnav.hybrid.arc import HybridArc
 from hybridnav.hybrid.solver import (
+    DEFAULT_MAX_WALL_TIME,
     DEFAULT_STALL_DISTANCE,
     DEFAULT_STALL_WINDOW,
     SolverConfig,
@@ -46,6 +47,9 @@ class RunResult:
     params: Any
     """The controller's parameters for this start (e.g. :class:`Convex2DParams`)."""
     neither_events: int = 0
+    termination: str = ""
+    """Why the run ended (:attr:`~hybridnav.hybrid.solver.Solution.termination`): the
+    status, or for ``timeout`` one of ``t_max``, ``max_steps``, ``max_wall_time``."""
 
     @property
     def reached(self) -> bool:
@@ -69,6 +73,7 @@ class RunResult:
             "path_length": self.path_length,
             "steps": self.steps,
             "wall_time_s": self.wall_time_s,
+            "termination": self.termination,
         }
 
 
@@ -123,6 +128,7 @@ def run_start(
     config: SolverConfig | None = None,
     stall_window: float | None = DEFAULT_STALL_WINDOW,
     stall_distance: float = DEFAULT_STALL_DISTANCE,
+    max_wall_time: float = DEFAULT_MAX_WALL_TIME,
 ) -> RunResult:
     """Simulate the closed loop from one start (target frame).
 
@@ -165,6 +171,7 @@ def run_start(
         stall_window=stall_window,
         stall_distance=stall_distance,
         stall_radius=max(goal_tolerance, 2.0 * stall_distance),
+        max_wall_time=max_wall_time,
     )
     sol = simulate(system, x0, ctrl.initial_state(), cfg, monitor, progress)
     arc = sol.arc
@@ -182,6 +189,7 @@ def run_start(
         arc=arc,
         params=params,
         neither_events=sol.neither_events,
+        termination=sol.termination,
     )
 
 
@@ -201,6 +209,7 @@ def run_family_start(
     control_rate: float | None = None,
     stall_window: float | None = DEFAULT_STALL_WINDOW,
     stall_distance: float = DEFAULT_STALL_DISTANCE,
+    max_wall_time: float = DEFAULT_MAX_WALL_TIME,
 ) -> RunResult:
     """:func:`run_start` for any controller family of :mod:`hybridnav.control.registry`.
 
@@ -227,6 +236,7 @@ def run_family_start(
         config=config,
         stall_window=stall_window,
         stall_distance=stall_distance,
+        max_wall_time=max_wall_time,
     )
 
 
@@ -247,6 +257,7 @@ def run_unicycle_start(
     control_rate: float | None = None,
     stall_window: float | None = DEFAULT_STALL_WINDOW,
     stall_distance: float = DEFAULT_STALL_DISTANCE,
+    max_wall_time: float = DEFAULT_MAX_WALL_TIME,
 ) -> RunResult:
     """:func:`run_family_start` for a unicycle (4.43) driven by a chapter-3 or chapter-4
     2D controller through :class:`~hybridnav.control.unicycle.UnicycleController`.
@@ -293,6 +304,7 @@ def run_unicycle_start(
         stall_window=stall_window,
         stall_distance=stall_distance,
         stall_radius=max(goal_tolerance, 2.0 * stall_distance),
+        max_wall_time=max_wall_time,
     )
     sol = simulate(system, p0, ctrl.initial_state(p0), cfg, monitor, progress)
     arc = _unicycle_arc(sol.arc, sampled=control_rate is not None)
@@ -311,6 +323,7 @@ def run_unicycle_start(
         arc=arc,
         params=params,
         neither_events=sol.neither_events,
+        termination=sol.termination,
     )
 
 
@@ -441,6 +454,7 @@ def run_scenario(
             "control_rate": sim.control_rate,
             "stall_window": sim.stall_window,
             "stall_distance": sim.stall_distance,
+            "max_wall_time": getattr(sim, "max_wall_time", DEFAULT_MAX_WALL_TIME),
         }
         if scenario.model == "unicycle":
             run = run_unicycle_start(

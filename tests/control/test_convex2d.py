@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from hybridnav.control.convex2d import (
+    BAND_KEEPING_LAMBDA_MAX,
     Convex2DParams,
     ConvexState,
     HybridConvex2D,
@@ -121,6 +122,27 @@ def test_rotational_vector_equals_minus_x_at_the_gate() -> None:
         assert v == pytest.approx((-g[0], -g[1]), abs=1e-9)
 
 
+LMAX = BAND_KEEPING_LAMBDA_MAX
+
+
+@pytest.mark.parametrize(
+    ("rho", "lam"), [(0.075, 0.25 * LMAX), (0.05, 0.5 * LMAX), (0.0, LMAX), (-0.01, LMAX)]
+)
+def test_below_gamma_a_the_flow_turns_outwards(rho: float, lam: float) -> None:
+    """Band keeping below γa (Decision, ch. 3 from a sensor): λ = λmax(γa − ϱ)/γa, (4.44)."""
+    x = at(1.4 + rho, math.pi)
+    n = (x - C) / np.linalg.norm(x - C)
+    for m in (1, -1):
+        u = np.array(CTRL.flow(x, ConvexState(m, 0), PER.observe(x)))
+        assert np.linalg.norm(u) == pytest.approx(0.2 * np.linalg.norm(x))
+        # outward component λ/‖v_d‖ of the normalised field, tangential part keeps m's sense
+        vd_norm = math.hypot(lam, 1.0 - lam * lam)
+        assert (u @ n) / np.linalg.norm(u) == pytest.approx(lam / vd_norm)
+        assert m * u[1] > 0.0  # still going round in m's sense
+    # at most 45° outwards
+    assert LMAX == pytest.approx(1.0 - LMAX**2)
+
+
 def test_move_to_target_flow_is_minus_kappa_x() -> None:
     x = at(1.55, math.pi)
     assert CTRL.flow(x, ConvexState(0, -1), PER.observe(x)) == pytest.approx(
@@ -129,8 +151,8 @@ def test_move_to_target_flow_is_minus_kappa_x() -> None:
 
 
 def test_avoidance_flow_blends_and_rotates() -> None:
-    # ϱ ≤ γa: pure rotation, tangent to the level set, clockwise for m = 1
-    x = at(1.45, math.pi)  # ϱ = 0.05
+    # ϱ = γa: pure rotation, tangent to the level set, clockwise for m = 1
+    x = at(1.5, math.pi)  # ϱ = 0.1 = γa
     u = np.array(CTRL.flow(x, ConvexState(1, 0), PER.observe(x)))
     assert abs(u @ (x - C)) < 1e-12
     assert u[1] > 0.0  # on the left of the disk, clockwise is upwards

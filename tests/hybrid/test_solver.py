@@ -207,3 +207,58 @@ def test_sampled_data_zeno_guard() -> None:
     cfg = SolverConfig(t_max=1.0, dt=0.01, control_period=0.1, max_consecutive_jumps=3)
     sol = simulate(SampledChatter(), np.zeros(2), 0, cfg, no_stop)
     assert sol.status == "zeno"
+
+
+class SampledStill(SampledLine):
+    """u = 0 for ever: a run that never arrives, only t_max ends it."""
+
+    def control(self, x: np.ndarray, q: int) -> np.ndarray:
+        return np.zeros(2)
+
+
+@pytest.mark.parametrize(("t_max", "period", "dt"), [(600.0, 0.1, 0.01), (599.9, 0.07, 0.013)])
+def test_sampled_run_that_never_arrives_ends_at_t_max(
+    t_max: float, period: float, dt: float
+) -> None:
+    # an accumulated t stopped at 599.9999999999993 and the tick loop spun for ever;
+    # with time kept as counts the run ends exactly at t_max
+    cfg = SolverConfig(t_max=t_max, dt=dt, control_period=period)
+    sol = simulate(SampledStill(1e9), np.ones(2), 0, cfg, no_stop)
+    assert sol.status == "timeout"
+    assert sol.termination == "t_max"
+    assert sol.arc.t[-1] == t_max
+    assert np.all(np.diff(sol.arc.t) > 0.0)
+    assert sol.steps == pytest.approx(t_max / min(dt, period), rel=0.5)
+
+
+def test_continuous_run_ends_within_the_step_budget() -> None:
+    cfg = SolverConfig(t_max=10.0, dt=0.01, max_steps=25)
+    sol = simulate(Line(1e9), np.zeros(2), 0, cfg, no_stop)
+    assert (sol.status, sol.termination, sol.steps) == ("timeout", "max_steps", 25)
+
+
+def test_sampled_run_ends_within_the_step_budget() -> None:
+    cfg = SolverConfig(t_max=10.0, dt=0.01, control_period=0.1, max_steps=25)
+    sol = simulate(SampledStill(1e9), np.zeros(2), 0, cfg, no_stop)
+    assert (sol.status, sol.termination) == ("timeout", "max_steps")
+    assert sol.steps <= 25 + 10  # checked at ticks: at most one period over
+
+
+@pytest.mark.parametrize("period", [None, 0.1])
+def test_wall_clock_bound_ends_the_run(period: float | None) -> None:
+    cfg = SolverConfig(t_max=1e6, dt=0.01, control_period=period, max_wall_time=1e-9)
+    system = SampledStill(1e9) if period else Line(1e9)
+    sol = simulate(system, np.zeros(2), 0, cfg, no_stop)
+    assert (sol.status, sol.termination) == ("timeout", "max_wall_time")
+    assert sol.arc.t[-1] < 1.0
+
+
+def test_default_step_budget_scales_with_t_max_over_dt() -> None:
+    assert SolverConfig(t_max=10.0, dt=0.01).step_budget == 20 * 1000 + 10_000
+
+
+@pytest.mark.parametrize("kwargs", [{"max_wall_time": math.inf}, {"max_wall_time": 0.0},
+                                    {"max_steps": 0}])
+def test_bad_termination_bounds_are_refused(kwargs: dict[str, object]) -> None:
+    with pytest.raises(ValueError):
+        SolverConfig(**kwargs)  # type: ignore[arg-type]

@@ -114,6 +114,35 @@ def eta(rho: float, gamma_a: float, gamma_s: float) -> float:
     return (rho - gamma_a) / (gamma_s - gamma_a)
 
 
+BAND_KEEPING_LAMBDA_MAX = 0.5 * (math.sqrt(5.0) - 1.0)
+"""The largest λ of :func:`band_keeping_lambda`: λ = 1 − λ², so the band-keeping field
+turns v at most 45° outwards and its tangential part is never smaller than its radial."""
+
+
+def band_keeping_lambda(rho: float, gamma_a: float) -> float:
+    """λ of the band-keeping field below the γa level: λ_max·(γa − ϱ)/γa, λ_max below 0.
+
+    **Decision (chapter 3 from a sensor).**  In avoidance (3.4a) the flow settles at
+    ϱ = γa, where σ = 0 and u = κv is tangent to the level set of d(x, O_k): nothing
+    restores ϱ once a noisy Π (a tilted normal), a zero-order hold or a mode-0 tick
+    beside the obstacle has pushed it lower, so under range noise ϱ random-walks
+    downwards across repeated switches until the robot touches the obstacle.  Below
+    γa the rotational vector is therefore turned outwards as the unicycle's
+    band-keeping field (4.44) does, with λ rising linearly from 0 at ϱ = γa to
+    λ_max = (√5 − 1)/2 at ϱ = 0 and held there below: at most 45° outwards, so the
+    robot keeps going round the obstacle (a purely radial λ = 1 makes a sampled-data
+    robot in thin layers bounce between ϱ ≈ 0 and γs without progressing).  At and
+    above γa, λ = 0 and the law is (3.4)–(3.8) unchanged, so a map-based run, which
+    never flows below γa, is the thesis's; a normal estimate tilted by up to φ < 45°
+    still gives an outward drift wherever λ/√(λ² + (1 − λ²)²) > sin φ.
+    """
+    if rho >= gamma_a:
+        return 0.0
+    if rho <= 0.0:
+        return BAND_KEEPING_LAMBDA_MAX
+    return BAND_KEEPING_LAMBDA_MAX * (gamma_a - rho) / gamma_a
+
+
 class HybridConvex2D:
     """The hybrid controller (3.4) with sets (3.14)–(3.21) and jump map (3.22)–(3.27)."""
 
@@ -148,8 +177,12 @@ class HybridConvex2D:
             return (-kappa * x1, -kappa * x2)
         gamma_s = self.params.gamma_s if q.gamma_s is None else q.gamma_s
         gamma_a = self.params.gamma_a if q.gamma_a is None else q.gamma_a
-        sigma = eta(obs.d - self._ra, gamma_a, gamma_s)
-        v1, v2 = self.rotational_vector(x1, x2, m, obs)
+        rho = obs.d - self._ra
+        sigma = eta(rho, gamma_a, gamma_s)
+        if rho < gamma_a:
+            v1, v2 = self.band_keeping_vector(x1, x2, m, obs, band_keeping_lambda(rho, gamma_a))
+        else:
+            v1, v2 = self.rotational_vector(x1, x2, m, obs)
         a = -kappa * sigma
         b = kappa * (1.0 - sigma)
         return (a * x1 + b * v1, a * x2 + b * v2)
@@ -206,6 +239,28 @@ class HybridConvex2D:
             return (0.0, 0.0)
         scale = math.hypot(x1, x2) / nn
         return (m * n2 * scale, -m * n1 * scale)
+
+    def band_keeping_vector(
+        self, x1: float, x2: float, m: int, obs: Observation, lam: float
+    ) -> tuple[float, float]:
+        """v(x, m) turned outwards below the γa level, the chapter-4 field (4.44) in (3.5).
+
+        v_d = [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f with f = (x − Π)/‖x − Π‖, normalised
+        and scaled by ‖x‖ as v is: λ = 0 gives v (3.5) itself, λ = 1 a purely radial
+        move away from the obstacle.  See :func:`band_keeping_lambda`.
+        """
+        n1 = x1 - obs.px
+        n2 = x2 - obs.py
+        nn = math.hypot(n1, n2)
+        if nn == 0.0 or not math.isfinite(nn):
+            return (0.0, 0.0)
+        f1 = n1 / nn
+        f2 = n2 / nn
+        t = m * (1.0 - lam * lam)
+        w1 = lam * f1 + t * f2
+        w2 = -t * f1 + lam * f2
+        scale = math.hypot(x1, x2) / math.hypot(w1, w2)
+        return (w1 * scale, w2 * scale)
 
     def mode_selection(self, x1: float, x2: float) -> int:
         """M(x) of (3.23): −1 if xᵀs < 0, +1 if xᵀs > 0, +1 on the tie (SPEC §1)."""

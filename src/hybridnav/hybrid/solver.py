@@ -17,11 +17,19 @@ T (zero-order hold); the plant integrates in between in steps of at most dt, and
 monitor watches every step.  Jumps happen only at ticks.
 
 Termination, like HyEQ's: ``reached``/``collision`` from the monitor, ``timeout`` at
-``t_max``, ``zeno`` when more than ``max_consecutive_jumps`` jumps happen without flowing
-in between or more than ``max_jumps`` in all, and ``stalled`` (SPEC §5: stuck at a
-non-target equilibrium) when ``stall_window`` is set and the state has stayed within
-``stall_distance`` of one point for ``stall_window`` seconds while farther than
-``stall_radius`` from the target (the origin) — see :class:`StallDetector`.
+``t_max`` (or, as a guard, after ``max_steps`` integration steps or ``max_wall_time``
+seconds of wall clock: :attr:`Solution.termination` says which), ``zeno`` when more
+than ``max_consecutive_jumps`` jumps happen without flowing in between or more than
+``max_jumps`` in all, and ``stalled`` (SPEC §5: stuck at a non-target equilibrium) when
+``stall_window`` is set and the state has stayed within ``stall_distance`` of one point
+for ``stall_window`` seconds while farther than ``stall_radius`` from the target (the
+origin) — see :class:`StallDetector`.
+
+Every loop is bounded: the sampled-data model keeps time as counts (tick k, sub-step i:
+t = kT + i·h, never a running float sum, which can stall just short of t_max), the
+continuous model counts its steps against ``max_steps`` and ends at t_max to within
+1e-12·t_max, bisection halves a bracket at most 64 times, and consecutive jumps are
+bounded by ``max_consecutive_jumps``.
 """
 
 from __future__ import annotations
@@ -81,6 +89,13 @@ DEFAULT_STALL_WINDOW = 10.0
 """T_w (s): how long a standstill must last to end a run as ``stalled``."""
 DEFAULT_STALL_DISTANCE = 0.01
 """δ (m): the robot stands still when it stays within δ of one point."""
+DEFAULT_MAX_WALL_TIME = 600.0
+"""Wall-clock seconds after which a run ends ``timeout`` whatever its simulated time."""
+STEP_BUDGET_FACTOR = 20
+"""The default ``max_steps`` is this many times t_max/dt (plus 10,000): a displacement
+cap or event location may shorten steps, but not on average by more than this."""
+_WALL_CHECK_EVERY = 256
+"""Integration steps between two reads of the wall clock."""
 
 
 @dataclass(frozen=True)
@@ -105,6 +120,19 @@ class SolverConfig:
     """δ of the stall test: a run is stalled once x stays within δ of one point for T_w."""
     stall_radius: float = 0.0
     """The stall test applies only where ‖x‖ > stall_radius (the target is the origin)."""
+    max_wall_time: float = DEFAULT_MAX_WALL_TIME
+    """Seconds of wall clock after which the run ends ``timeout`` (termination
+    ``max_wall_time``)."""
+    max_steps: int | None = None
+    """Integration steps after which the run ends ``timeout`` (termination ``max_steps``);
+    None: ``STEP_BUDGET_FACTOR``·⌈t_max/dt⌉ + 10,000."""
+
+    @property
+    def step_budget(self) -> int:
+        """The bound on integration steps (``max_steps`` or its default)."""
+        if self.max_steps is not None:
+            return self.max_steps
+        return STEP_BUDGET_FACTOR * math.ceil(self.t_max / self.dt) + 10_000
 
     def __post_init__(self) -> None:
         if not (self.t_max > 0.0 and math.isfinite(self.t_max)):
@@ -133,6 +161,12 @@ class SolverConfig:
             raise ValueError(f"stall_distance must be > 0, got {self.stall_distance!r}")
         if not self.stall_radius >= 0.0:
             raise ValueError(f"stall_radius must be ≥ 0, got {self.stall_radius!r}")
+        if not (self.max_wall_time > 0.0 and math.isfinite(self.max_wall_time)):
+            raise ValueError(
+                f"max_wall_time must be a finite number > 0, got {self.max_wall_time!r}"
+            )
+        if self.max_steps is not None and self.max_steps < 1:
+            raise ValueError(f"max_steps must be ≥ 1, got {self.max_steps!r}")
 
 
 Monitor = Callable[[Vec], tuple[float, str | None]]
@@ -149,6 +183,9 @@ class Solution(Generic[Q]):
     neither_events: int
     """Samples at which the state was in neither the flow set nor the jump set."""
     wall_time_s: float
+    termination: str = ""
+    """Why the run ended: the status for reached/collision/zeno/stalled; for
+    ``timeout`` one of ``t_max``, ``max_steps``, ``max_wall_time``."""
 
 
 class _Rows:
@@ -260,7 +297,11 @@ def simulate(
     neither = 0
     steps = 0
     status = "timeout"
+    termination = "t_max"
     next_report = 0.0
+    budget = cfg.step_budget
+    t_end = cfg.t_max * (1.0 - 1e-12)
+    wall_deadline = wall0 + cfg.max_wall_time
 
     f = system.flow_map(x, q)
     clearance, stop = monitor(x)
@@ -270,12 +311,20 @@ def simulate(
         rows.add(t, j, x, f, system.mode(q), q, clearance)
 
     record()
-    while True:
+    # each pass flows one step or jumps once; jumps between two flows are bounded by
+    # max_consecutive_jumps, so budget·(max_consecutive_jumps + 1) passes bound the loop
+    for _ in range(budget * (cfg.max_consecutive_jumps + 1) + 1):
         if stop is not None:
             status = stop
+            termination = stop
             break
-        if t >= cfg.t_max:
-            status = "timeout"
+        if t >= t_end:
+            break
+        if steps >= budget:
+            termination = "max_steps"
+            break
+        if steps % _WALL_CHECK_EVERY == 0 and time.perf_counter() > wall_deadline:
+            termination = "max_wall_time"
             break
         in_jump = system.in_jump_set(x, q)
         in_flow = True
@@ -298,6 +347,7 @@ def simulate(
                 record()
                 if consecutive > cfg.max_consecutive_jumps or len(rows.jumps) > cfg.max_jumps:
                     status = "zeno"
+                    termination = "zeno"
                     break
                 continue
         elif not system.in_flow_set(x, q):
@@ -314,7 +364,9 @@ def simulate(
         x_new = _rk4(system, x, q, h, f)
         if not in_jump and system.in_jump_set(x_new, q):
             lo, hi = 0.0, h
-            while (hi - lo) * speed > cfg.event_tolerance and hi - lo > 1e-15:
+            for _halving in range(64):
+                if not ((hi - lo) * speed > cfg.event_tolerance and hi - lo > 1e-15):
+                    break
                 mid = 0.5 * (lo + hi)
                 x_mid = _rk4(system, x, q, mid, f)
                 if system.in_jump_set(x_mid, q):
@@ -335,9 +387,15 @@ def simulate(
         if progress is not None and t >= next_report:
             progress(t)
             next_report = t + 0.01 * cfg.t_max
+    else:
+        termination = "max_steps"
+    if stop is not None and status != stop:
+        # the monitor stopped on the very last pass
+        status = stop
+        termination = stop
 
     arc = rows.arc()
-    return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
+    return Solution(arc, status, steps, neither, time.perf_counter() - wall0, termination)
 
 
 def simulate_sampled(
@@ -364,17 +422,29 @@ def simulate_sampled(
     neither = 0
     steps = 0
     status = "timeout"
+    termination = "t_max"
     next_report = 0.0
-    tick = 0
     u = system.control(x, q)
     clearance, stop = monitor(x)
     stall = _stall_detector(cfg, x)
+    wall_deadline = wall0 + cfg.max_wall_time
+    budget = cfg.step_budget
+    # time as counts: tick k starts at kT; the last tick ends at t_max exactly
+    n_ticks = max(1, math.ceil(cfg.t_max / period - 1e-9))
 
     def record() -> None:
         rows.add(t, j, x, u, system.mode(q), q, clearance)
 
     record()
-    while stop is None and t < cfg.t_max:
+    for tick in range(n_ticks):
+        if stop is not None:
+            break
+        if steps >= budget:
+            termination = "max_steps"
+            break
+        if time.perf_counter() > wall_deadline:
+            termination = "max_wall_time"
+            break
         # -- the tick: jump while in the jump set, then compute and hold u -------------
         consecutive = 0
         zeno = False
@@ -399,32 +469,35 @@ def simulate_sampled(
                 break
         if zeno:
             status = "zeno"
+            termination = "zeno"
             break
         if not system.in_flow_set(x, q) and not system.in_jump_set(x, q):
             neither += 1
         u = system.control(x, q)
         # -- hold u until the next tick, integrating the plant -------------------------
-        tick += 1
-        t_next = min(tick * period, cfg.t_max)
-        while t < t_next - 1e-12 and stop is None:
-            h = min(cfg.dt, t_next - t)
+        t_start = tick * period
+        t_stop = cfg.t_max if tick == n_ticks - 1 else (tick + 1) * period
+        n_sub = max(1, math.ceil((t_stop - t_start) / cfg.dt - 1e-9))
+        h = (t_stop - t_start) / n_sub
+        for i in range(1, n_sub + 1):
             k1 = system.plant_rhs(x, u)
             k2 = system.plant_rhs(x + (0.5 * h) * k1, u)
             k3 = system.plant_rhs(x + (0.5 * h) * k2, u)
             k4 = system.plant_rhs(x + h * k3, u)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            t += h
+            t = t_stop if i == n_sub else t_start + i * h
             steps += 1
             clearance, stop = monitor(x)
             if stop is None and stall is not None and stall.update(t, x):
                 stop = "stalled"
             record()
+            if stop is not None:
+                break
         if progress is not None and t >= next_report:
             progress(t)
             next_report = t + 0.01 * cfg.t_max
     if stop is not None:
         status = stop
-    elif status != "zeno":
-        status = "timeout"
+        termination = stop
     arc = rows.arc()
-    return Solution(arc, status, steps, neither, time.perf_counter() - wall0)
+    return Solution(arc, status, steps, neither, time.perf_counter() - wall0, termination)
