@@ -31,12 +31,14 @@ def header(t: float, frame: str) -> NS:
 
 
 def scan_msg(t: float, ranges: Any, frame: str = "base_scan", *, angle_min: float = -math.pi,
-             angle_increment: float | None = None, range_min: float = 0.0,
-             range_max: float = 1.0) -> NS:
+             angle_increment: float | None = None, angle_max: float | None = None,
+             range_min: float = 0.0, range_max: float = 1.0) -> NS:
+    """A LaserScan; angle_max defaults to the last beam's bearing (consistent)."""
     ranges = list(ranges)
     inc = angle_increment if angle_increment is not None else 2 * math.pi / max(len(ranges), 1)
-    return NS(header=header(t, frame), angle_min=angle_min, angle_increment=inc,
-              range_min=range_min, range_max=range_max, ranges=ranges)
+    amax = angle_max if angle_max is not None else angle_min + (len(ranges) - 1) * inc
+    return NS(header=header(t, frame), angle_min=angle_min, angle_max=amax,
+              angle_increment=inc, range_min=range_min, range_max=range_max, ranges=ranges)
 
 
 def odom_msg(t: float, x: float, y: float, theta: float, frame: str = "odom") -> NS:

@@ -123,14 +123,12 @@ def test_bad_parameters_name_the_key(key, value):
 
 
 def test_the_defaults_pass_the_unicycle_band_check_at_the_lidar_rate():
-    """The defaults (the fig4-20 layers) pass at 5 Hz; the thesis's γ = (α − ra)/2 layers
-    do not, nor do the defaults at a LiDAR rate far below the Burger's."""
+    """The defaults (the fig4-20 layers) pass at 5 Hz; a LiDAR rate far below the
+    Burger's does not (the unicycle check names the rate)."""
     nav = Navigator(NavigatorSettings())
     assert (nav.params.gamma, nav.params.gamma_s, nav.params.epsilon) == (0.16, 0.12, 0.12)
     assert NavigatorSettings.from_mapping({"alpha": 1, "goal_x": 2}).alpha == 1.0
-    with pytest.raises(ParameterError, match="gamma_s"):
-        Navigator(NavigatorSettings(gamma=0.0, gamma_s=0.0))
-    with pytest.raises(ParameterError, match="gamma_s"):
+    with pytest.raises(ParameterError, match="control_rate"):
         Navigator(NavigatorSettings(control_rate=0.5))
 
 

@@ -6,7 +6,10 @@ the ``goal_x``/``goal_y`` parameters (settable at run time) or a geometry_msgs/P
 on ``goal_pose``.  For visualisation it publishes ``~/mode`` (std_msgs/Int8, the mode m),
 ``~/hit_point`` (geometry_msgs/PointStamped in the odometry frame, while h is set) and
 ``~/state`` (std_msgs/String, JSON: status, reason, mode, hit point, goal, the
-rejected-message counts, the scan stamp and compute time of the last update).  Parameters: see
+rejected-message counts, the scan stamp and compute time of the last update, and for a
+refused message its reason and detail).  A refused scan or odometry message stops the
+robot: a zero command on ``cmd_vel`` with the refusal as its reason, a warning in the log
+(throttled to one a second), and one more in the counts.  Parameters: see
 :class:`~hybridnav.ros.navigator.NavigatorSettings` (the thesis's names); ``mcap_file``
 also logs the run (the ``log`` extra).  The logic lives in
 :class:`~hybridnav.ros.navigator.Navigator`; this module only adapts it to rclpy.
@@ -74,7 +77,13 @@ DESCRIPTIONS: dict[str, str] = {
     "goal_tolerance": "stop within this distance of the goal (m)",
     "scan_timeout": "stop when no usable scan for this long (s); older scans are refused",
     "odom_timeout": "stop when no odometry for this long (s)",
-    "max_invalid_fraction": "refuse a scan with more NaN / below-range_min beams than this",
+    "max_invalid_fraction": "global cap: refuse a scan with a larger fraction of NaN beams "
+    "(the controller's rule is the widest invalid sector, derived from r, rs, gamma)",
+    "max_future_stamp": "refuse scans and odometry stamped more than this ahead of the "
+    "node's clock (s); in [0, scan_timeout)",
+    "below_range_min": "a finite range below range_min is an 'obstacle' at range_min "
+    "(default) or 'invalid' (NaN; drivers that write 0 for no echo); -inf is always an "
+    "obstacle at range_min",
     "history": "seconds of odometry kept to pair scans with poses (≥ scan_timeout)",
     "watchdog_rate": "rate (Hz) of the stale-input check",
     "odom_frame": "frame of odometry and goals",
@@ -156,7 +165,7 @@ class HybridnavNode(Node):
         try:
             cmd = self.navigator.on_scan(msg, now)
         except BadMessage as e:
-            self._rejected(e)
+            self._refused(e)
             return
         if self._mcap is not None and self.navigator.last_accepted is not None:
             t, scan = self.navigator.last_accepted
@@ -169,7 +178,7 @@ class HybridnavNode(Node):
         try:
             cmd = self.navigator.on_odometry(msg, now)
         except BadMessage as e:
-            self._rejected(e)
+            self._refused(e)
             return
         if self._mcap is not None:
             p = self.navigator.history.newest
@@ -219,13 +228,22 @@ class HybridnavNode(Node):
             self._publish(cmd)
 
     def _rejected(self, e: BadMessage) -> None:
+        """A refused goal: counted, logged, reported; the robot goes on to the old goal."""
         self.navigator.reject(e)
         self.get_logger().warning(f"refused a message: {e}", throttle_duration_sec=1.0)
-        self._publish_state(self.navigator.last_command, rejected=e.reason)
+        self._publish_state(self.navigator.last_command, rejected=e)
+
+    def _refused(self, e: BadMessage) -> None:
+        """A refused scan or odometry message: counted, logged, and the robot stopped."""
+        cmd = self.navigator.refuse(e)
+        self.get_logger().warning(
+            f"refused a message, stopping the robot: {e}", throttle_duration_sec=1.0
+        )
+        self._publish(cmd, rejected=e)
 
     # -- outputs ---------------------------------------------------------------------------
 
-    def _publish(self, cmd: Command) -> None:
+    def _publish(self, cmd: Command, rejected: BadMessage | None = None) -> None:
         tw = Twist()
         tw.linear.x = cmd.nu
         tw.angular.z = cmd.omega
@@ -248,13 +266,15 @@ class HybridnavNode(Node):
             pt.header.frame_id = self.settings.odom_frame
             pt.point.x, pt.point.y = cmd.hit_point
             self._hit_pub.publish(pt)
-        self._publish_state(cmd)
+        self._publish_state(cmd, rejected)
         if self._mcap is not None:
             self._mcap.command(now, cmd.nu, cmd.omega)
             if cmd.mode is not None:
                 self._mcap.state(now, cmd.mode, cmd.hit_point, self._state_doc(cmd))
 
-    def _state_doc(self, cmd: Command | None, rejected: str | None = None) -> dict[str, Any]:
+    def _state_doc(
+        self, cmd: Command | None, rejected: BadMessage | None = None
+    ) -> dict[str, Any]:
         nav = self.navigator
         doc: dict[str, Any] = {
             "goal": list(nav.goal),
@@ -272,11 +292,14 @@ class HybridnavNode(Node):
                 stamp=cmd.stamp if math.isfinite(cmd.stamp) else None,
                 compute_s=cmd.compute_s if math.isfinite(cmd.compute_s) else None,
             )
+            if cmd.detail:
+                doc["detail"] = cmd.detail
         if rejected is not None:
-            doc["last_rejected"] = rejected
+            doc["last_rejected"] = rejected.reason
+            doc["last_rejected_detail"] = rejected.detail
         return doc
 
-    def _publish_state(self, cmd: Command | None, rejected: str | None = None) -> None:
+    def _publish_state(self, cmd: Command | None, rejected: BadMessage | None = None) -> None:
         self._state_pub.publish(String(data=json.dumps(self._state_doc(cmd, rejected))))
 
     def stop_robot(self, reason: str = "shutdown") -> None:
