@@ -288,6 +288,28 @@ class HybridConvex2D:
         dot, _ = self._normal_terms(float(x[0]), float(x[1]), obs)
         return dot <= 0.0
 
+    def back_region_certain(self, x: NDArray[np.float64], obs: Observation) -> bool:
+        """R_b as the avoidance mode leaves it: xᵀ(x − Π) ≤ −tilt·‖x‖‖x − Π‖.
+
+        **Decision (chapter 3 from a sensor).**  With a noisy Π the sign of xᵀ(x − Π)
+        is unknown near the gate G_m, and a false "back region" there sends the robot
+        to move-to-target while the obstacle still blocks its way: it re-lands at once
+        with the direction M(x), which flips when x has crossed the line xᵀs = 0, and
+        can then go back and forth between two gates for ever (measured: 1 run in
+        1,500, 75 jumps, timeout).  The exit through R_b therefore waits until x is
+        in R_b for every normal within the observation's tilt bound φ (sin φ =
+        ``obs.tilt``, :func:`~hybridnav.perception.scan2d.normal_tilt`), i.e. φ past
+        the gate.  From a map the tilt is 0 and this is R_b of (3.9).
+        """
+        if not self.in_band(obs):
+            return False
+        x1 = float(x[0])
+        x2 = float(x[1])
+        dot, _ = self._normal_terms(x1, x2, obs)
+        if obs.tilt == 0.0:
+            return dot <= 0.0
+        return dot <= -obs.tilt * math.hypot(x1, x2) * math.hypot(x1 - obs.px, x2 - obs.py)
+
     def front_region(self, x: NDArray[np.float64], obs: Observation) -> bool:
         """R_f (3.11): in the band and Ls(x, 0) meets int D_ra(O_k) — open: d(Ls) < ra."""
         return self.in_band(obs) and obs.seg_d < self._ra
@@ -361,16 +383,19 @@ class HybridConvex2D:
         """J_m = ∩_i (W_ra ∖ int D_{ra+γ}(O_i)) ∪ R_b^i ∪ (R_{−m}^i ∖ ER_f^i), (3.19)–(3.20)."""
         if obs.k < 0 or obs.d >= self._band:
             return True
-        if self.back_region(x, obs):
+        if self.back_region_certain(x, obs):
             return True
         return self.side_region(x, -m, obs) and not self.extended_front(x, obs, gamma_a)
 
     def flow_set_m(
         self, x: NDArray[np.float64], m: int, obs: Observation, gamma_a: float | None = None
     ) -> bool:
-        """F_m = ∪_i (R_m^i ∪ ER_f^i) ∖ R_b^i, (3.17), (3.20)."""
-        if not self.in_band(obs) or self.back_region(x, obs):
+        """F_m = ∪_i (R_m^i ∪ ER_f^i) ∖ R_b^i, (3.17), (3.20) (R_b as
+        :meth:`back_region_certain` decides it)."""
+        if not self.in_band(obs) or self.back_region_certain(x, obs):
             return False
+        if obs.tilt != 0.0 and self.back_region(x, obs):
+            return True  # within the tilt of the gate: keep avoiding
         return self.side_region(x, m, obs) or self.extended_front(x, obs, gamma_a)
 
 

@@ -34,6 +34,9 @@ class Observation(NamedTuple):
     """Number of distinct closest points on O_k (1: Π is unique)."""
     seg_d: float
     """d(Ls(x, 0), O_k): distance from the segment joining x and the target to O_k."""
+    tilt: float = 0.0
+    """sin φ, φ the largest angle by which the normal x − Π may be tilted from the true
+    one (0: exact, as from a map; a noisy scan's bound, see ScanPerception.noise_std)."""
 
 
 class Observation3D(NamedTuple):
