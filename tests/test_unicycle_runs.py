@@ -224,7 +224,7 @@ def test_unicycle_with_chapter_3() -> None:
         ({"robot__model": "single_integrator"}, "robot.heading_deg", "unicycle only"),
         ({"robot__kappa_omega": 0.0}, "robot.kappa_omega", "greater than 0"),
         ({"robot__n": 0}, "robot.n", "at least 1"),
-        ({"controller__gamma": None, "controller__gamma_s": None}, "controller.gamma_s", "thin"),
+        ({"simulation__control_rate": 3.8}, "simulation.control_rate", "approach gate"),
     ],
 )
 def test_unicycle_refusals(changes: dict[str, Any], key: str, fragment: str) -> None:

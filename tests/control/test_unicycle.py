@@ -16,8 +16,10 @@ from hybridnav.control.unicycle import (
     TURTLEBOT3_BURGER_MAX_TURN_RATE,
     UnicycleController,
     UnicycleParams,
+    approach_gate,
     band_keeping_field,
     band_lambda,
+    flat_wall_extent,
     flat_wall_overshoot,
     turn_in_depth,
     unicycle_check,
@@ -247,7 +249,12 @@ def test_controller_drives_chapter_4_and_switches_at_the_band() -> None:
     obs = per.observe(pose[:2])  # type: ignore[attr-defined]
     vd = band_keeping_field(pose[:2], obs, q2.m, params.gamma, ra)  # type: ignore[attr-defined]
     assert uc.u_mod(pose[:2], q2, obs) == pytest.approx(vd)  # κr = 1
-    assert (nu, w) == pytest.approx(velocity_mapping(0.0, vd, BURGER))
+    nu0, w0 = velocity_mapping(0.0, vd, BURGER)
+    # head-on at ϱ = γs/2: the approach gate caps ν at (ϱ + τ)/T_h, ω is (4.48)
+    f_angle = math.atan2(pose[1] - obs.py, pose[0] - obs.px)
+    gated = approach_gate(nu0, w0, 0.0, f_angle, obs.d - ra, BURGER.approach_horizon)
+    assert gated < nu0
+    assert (nu, w) == pytest.approx((gated, w0))
     assert w > 0.0  # clockwise round a disk in front: v_d points up, the robot turns left
 
 
@@ -289,11 +296,42 @@ def test_turn_in_depth_closed_forms() -> None:
 
 
 def test_flat_wall_overshoot_grows_with_rate_and_gain() -> None:
-    low = flat_wall_overshoot(BURGER, 0.16, 0.12, 1.0, None)
+    """The bare mapping (4.47)–(4.48), no approach gate."""
+
+    def bare(gs: float, k: float, rate: float | None) -> float:
+        return flat_wall_overshoot(BURGER, 0.16, gs, k, rate, gated=False)
+
+    low = bare(0.12, 1.0, None)
     assert -turn_in_depth(BURGER, speed=1.0) + 0.12 <= low < 0.12  # λ only helps
-    assert flat_wall_overshoot(BURGER, 0.16, 0.12, 1.0, 5.0) < low
-    assert flat_wall_overshoot(BURGER, 0.16, 0.12, 0.15, None) > low
-    assert flat_wall_overshoot(BURGER, 0.16, 0.13, 1.0, None) > low
+    assert bare(0.12, 1.0, 5.0) < low
+    assert bare(0.12, 0.15, None) > low
+    assert bare(0.13, 1.0, None) > low
+
+
+@pytest.mark.parametrize("rate", [None, 4.0, 5.0, 10.0])
+@pytest.mark.parametrize(("gamma", "gamma_s", "kappa_r"), [(0.16, 0.12, 1.0), (0.08, 0.04, 1.0)])
+def test_the_approach_gate_keeps_a_landing_outside_d_ra(
+    rate: float | None, gamma: float, gamma_s: float, kappa_r: float
+) -> None:
+    """Gated, every landing heading stays above ϱ = −1 mm, where the bare mapping goes
+    tens of millimetres deep; and the gate is idle at the landing level."""
+    low, high = flat_wall_extent(BURGER, gamma, gamma_s, kappa_r, rate)
+    bare = flat_wall_overshoot(BURGER, gamma, gamma_s, kappa_r, rate, gated=False)
+    assert low > -1e-3 and low > bare
+    assert high < gamma
+    # at ϱ = γs, heading straight at the wall at νmax: no cap (γs + τ ≥ νmax T_h)
+    assert approach_gate(0.15, 0.0, -0.5 * math.pi, 0.5 * math.pi, 0.12, 0.5) == 0.15
+
+
+def test_approach_gate_sweeps_the_turn_and_stops_at_the_barrier() -> None:
+    up = 0.5 * math.pi  # f points up: the wall is below
+    # heading along the wall (a = 0) but turning down: the sweep sees the approach
+    assert approach_gate(0.15, 0.0, 0.0, up, 0.01, 0.5) == 0.15
+    assert approach_gate(0.15, -2.84, 0.0, up, 0.01, 0.5) < 0.15
+    # heading away: no cap, even at ϱ < 0
+    assert approach_gate(0.15, 0.0, up, up, -0.01, 0.5) == 0.15
+    # at or below the barrier ϱ = −τ and facing the wall: turn in place
+    assert approach_gate(0.15, 1.0, -up, up, -0.001, 0.5) == 0.0
 
 
 def test_flat_wall_overshoot_bounds_a_closed_loop_landing() -> None:
@@ -315,15 +353,21 @@ def test_flat_wall_overshoot_bounds_a_closed_loop_landing() -> None:
     assert predicted - 2e-3 <= lowest_rho < 0.07
 
 
-def test_unicycle_check_refuses_thin_landing_layers() -> None:
+def test_unicycle_check_refuses_slow_rates_and_admits_gated_thin_layers() -> None:
     _, thin, _ = nonconvex_setup()  # γ = (α − ra)/2 = 0.0825, γs = 0.041
+    unicycle_check(thin, BURGER, 5.0)  # the gate holds the turn above ϱ = −1 mm
     with pytest.raises(ParameterError) as e:
-        unicycle_check(thin, BURGER, 5.0)
-    assert e.value.key == "gamma_s" and "too thin" in e.value.rule
+        unicycle_check(thin, BURGER, 3.0)  # period 0.33 s > T_h/2 = 0.25 s
+    assert e.value.key == "simulation.control_rate" and "4 Hz" in e.value.rule
     _, wide, _ = nonconvex_setup({"gamma": 0.16, "gamma_s": 0.12})
     unicycle_check(wide, BURGER, 5.0)
-    _, slow, _ = nonconvex_setup({"kappa_r": 0.15})
-    unicycle_check(slow, BURGER, None)  # κr = νmax: the cos² factor slows the turn
+    unicycle_check(wide, BURGER, None)
+    # a band whose landing turn swings past γ (the map's exit, (4.21)) is refused
+    with pytest.raises(ParameterError) as e:
+        unicycle_check(
+            nonconvex_setup({"gamma": 0.03, "gamma_s": 0.025, "kappa_r": 3.0})[1], BURGER, 5.0
+        )
+    assert e.value.key == "gamma" and "swings out" in e.value.rule
 
 
 def test_step_scans_with_the_robot_heading() -> None:
@@ -401,3 +445,73 @@ def test_band_keeping_holds_the_robot_between_the_quarter_levels(
     settled = rho[len(rho) * 2 // 3 :]
     assert settled.min() >= 0.25 * gamma - 1e-3
     assert settled.max() <= 0.75 * gamma + 0.01
+
+
+# -- the reviewer's cases: starts in and next to the band, heading at the wall -------------
+
+
+def _fig_4_20_start(start: tuple[float, float], heading_deg: float) -> str:
+    """The Fig. 4.20 settings (rs 0.03, α 0.3, γ 0.16, γs 0.12, ε 0.12, gains 1, LiDAR
+    1 m at 1°, σ = 10 mm, 5 Hz) in front of a long wall 0.8 m above the target."""
+    import yaml
+
+    return yaml.safe_dump(
+        {
+            "robot": {
+                "radius": 0.105,
+                "start": list(start),
+                "model": "unicycle",
+                "heading_deg": heading_deg,
+            },
+            "obstacles": [{"polygon": [[-2.0, 0.8], [0.5, 0.8], [0.5, 1.0], [-2.0, 1.0]]}],
+            "controller": {
+                "type": "hybrid_nonconvex_2d",
+                "safety_margin": 0.03,
+                "alpha": 0.3,
+                "gamma": 0.16,
+                "gamma_s": 0.12,
+                "epsilon": 0.12,
+                "kappa_s": 1.0,
+                "kappa_r": 1.0,
+            },
+            "sensing": {"type": "lidar", "range": 1.0, "resolution_deg": 1.0, "noise_std": 0.01},
+            "simulation": {"t_max": 120.0, "control_rate": 5.0},
+        }
+    )
+
+
+@pytest.mark.parametrize(
+    ("start", "heading_deg"),
+    [
+        ((-1.0, 0.8 - 0.136), 90.0),  # 1 mm outside D_ra, move-to-target, facing the wall
+        ((-1.0, 1.0 + 0.136), -60.0),  # 1 mm outside D_ra in J_0: avoidance from t = 0
+        ((-1.5, 0.8 - 0.2), 100.0),  # in the band, 65 mm out, facing the wall
+    ],
+)
+def test_a_start_next_to_the_wall_facing_it_keeps_its_clearance(
+    start: tuple[float, float], heading_deg: float
+) -> None:
+    """Accepted by the loader; without the approach gate these went 30, 26 and 3.5 mm
+    inside rs (the first one a collision)."""
+    from hybridnav.runner import run_scenario
+    from hybridnav.scenario import parse_scenario
+
+    (run,) = run_scenario(parse_scenario(_fig_4_20_start(start, heading_deg))).runs
+    assert run.status == "reached"
+    assert run.min_clearance >= 0.03 - 1e-3, run.min_clearance
+
+
+def test_decisive_turn_leaves_the_equilibrium_of_4_48() -> None:
+    """Facing exactly away from θd, (4.48) gives ω = 0 (and (4.47) ν = 0): the robot
+    would stand still; chapter 4's decisive turn turns at ωmax, (4.48) elsewhere."""
+    nu, w = velocity_mapping(math.pi, (1.0, 0.0), BURGER)
+    assert nu == pytest.approx(0.0, abs=1e-15) and w == pytest.approx(0.0, abs=1e-12)
+    nu, w = velocity_mapping(math.pi, (1.0, 0.0), BURGER, decisive_turn=True)
+    assert abs(w) == pytest.approx(TURTLEBOT3_BURGER_MAX_TURN_RATE)
+    for e in (0.3, 1.2, -1.5):  # within 90°: (4.48) unchanged
+        assert velocity_mapping(e, (1.0, 0.0), BURGER, True) == velocity_mapping(
+            e, (1.0, 0.0), BURGER
+        )
+    for e in (2.0, -2.5):  # beyond 90°: full rate, towards θd
+        w = velocity_mapping(e, (1.0, 0.0), BURGER, True)[1]
+        assert w == pytest.approx(-math.copysign(TURTLEBOT3_BURGER_MAX_TURN_RATE, e))

@@ -20,6 +20,32 @@ level sets of d(·, O^M), so exact flows keep d constant; hybridnav integrates t
 RK4 whose displacement per step is capped (:func:`solver_config`) — a fraction of γs and
 of γ − γs and at most 1 cm — and the landing is located by bisection, so the robot flows
 at d ≈ ra + γs, far from both ra and ra + γ.  The property tests measure the drift.
+
+**Decision (band keeping for the single integrator)**: SPEC §2 (sensor-based chapter 4
+under noise) asks that a noisy range never take the robot out of the γ-band while it
+avoids.  The pure tangent v (4.11) has no restoring term: a held (sampled-data) tangent
+step of length s leaves a level set of d by about s²/(2ρ) (ρ the level set's radius of
+curvature: ≥ ra at a convex corner, ≥ α − ra − γ at a concave fillet of O^M), so round a
+corner the error adds up (measured: ϱ from γs to −0.026 in a U-trap corner at 1 m/s and
+10 Hz without noise, and out of the band at ‖x‖ = 5.49 with ‖h‖ − ε = 2.55, re-landing
+with ‖h₂‖ = 5.29 > ‖h₁‖ = 2.65, Theorem 4.1's decrease broken).  In avoidance the single
+integrator therefore flows along κr v_d(x, m) of (4.44) — as the unicycle does (§4.7.1)
+— with λ of (4.46) *centred on the landing level*: λ = 0 on [γs/2, γs + (γ − γs)/2],
+rising linearly to 1 at ϱ = 0 and falling to −1 at ϱ = γ (clamped beyond), see
+:func:`band_keeping_lambda`; v_d is normalised.  With the default γs = γ/2 this is
+(4.46) with η̄ = γ exactly.  Where λ = 0, v_d is v bit for bit, and the exact map-based
+flow stays at ϱ = γs ± 1e-4 (RK4 with capped steps), so map-based runs are unchanged.
+
+**Decision (leaving the band from a sensor)**: (4.21) leaves avoidance when
+d(x, O^M) ≥ ra + γ; Algorithm 4 (line 26), the thesis's sensor-based procedure, when
+d(x, O_W) ≥ ra + α.  ``band_exit`` selects the rule: ``"gamma"`` (4.21), the default
+from a map, or ``"alpha"`` (Algorithm 4), the default from a LiDAR
+(:func:`sensing_defaults`).  Between ra + γ and ra + α the state stays in F_m (the band's
+regions R_l, R_±1, R_a are still those of the γ-band, so no exit with progress is
+taken there) and the band keeping (λ = −1) steers it back: a noisy or dropped range that
+puts one observation beyond ra + γ no longer throws the robot into move-to-target
+without the ε progress.  The exact map path never reaches d > ra + γs + 1e-4 in
+avoidance, so the rule never acts there.
 """
 
 from __future__ import annotations
@@ -47,6 +73,10 @@ from hybridnav.world import World
 LANDING_MARGIN = 1e-6
 """τ of SPEC §0, relative to ra: land when d(Ls(x, 0), O^M) < ra − τ, count the straight
 path as free (always-exit) when ≥ ra."""
+
+BAND_EXITS = ("gamma", "alpha")
+"""Values of ``band_exit``: leave avoidance at d ≥ ra + γ (4.21) or at d ≥ ra + α
+(Algorithm 4, line 26)."""
 
 REGIONS = ("outside", "landing", "always_exit", "exit_1", "exit_-1")
 """Names returned by :meth:`HybridNonconvex2D.region`: outside the γ-band, R_l, R_a, R_1,
@@ -77,6 +107,9 @@ class Nonconvex2DParams:
     dwell_time: float | None = None
     """τ between consecutive jumps; None: one integration step."""
     max_jumps: int = 10_000
+    band_exit: str = "gamma"
+    """Where avoidance leaves the band: "gamma", d ≥ ra + γ (4.21); "alpha", d ≥ ra + α
+    (Algorithm 4, the default from a LiDAR)."""
     reshaped: ReshapedWorld | None = field(default=None, compare=False, repr=False)
     """M(O_W, α) of the world these parameters were derived for (map-based perception)."""
 
@@ -104,6 +137,9 @@ class HybridNonconvex2D:
         self._land_seg = p.ra * (1.0 - LANDING_MARGIN)
         self._band = p.ra + p.gamma
         self._land = p.ra + p.gamma_s
+        if p.band_exit not in BAND_EXITS:
+            raise ValueError(f"band_exit must be one of {BAND_EXITS}, got {p.band_exit!r}")
+        self._band_exit = p.ra + (p.alpha if p.band_exit == "alpha" else p.gamma)
 
     # -- hybrid-system interface ---------------------------------------------------------
 
@@ -120,12 +156,19 @@ class HybridNonconvex2D:
     def flow(
         self, x: NDArray[np.float64], q: NonconvexState, obs: Observation
     ) -> tuple[float, float]:
-        """u(ξ) = −κs(1 − m²)x + κr m² v(x, m), (4.10a)."""
+        """u(ξ) = −κs(1 − m²)x + κr m² v_d(x, m): (4.10a) with v (4.11) kept in the band
+        by v_d (4.44) and the centred λ of :func:`band_keeping_lambda` (module docstring;
+        v_d = v wherever λ = 0)."""
         if q.m == 0:
             k = self.params.kappa_s
             return (-k * float(x[0]), -k * float(x[1]))
-        v1, v2 = self.rotational_vector(float(x[0]), float(x[1]), q.m, obs)
-        k = self.params.kappa_r
+        p = self.params
+        lam = band_keeping_lambda(obs.d - self._ra, p.gamma, p.gamma_s)
+        if lam == 0.0:
+            v1, v2 = self.rotational_vector(float(x[0]), float(x[1]), q.m, obs)
+        else:
+            v1, v2 = band_keeping_vector(float(x[0]), float(x[1]), q.m, obs, lam)
+        k = p.kappa_r
         return (k * v1, k * v2)
 
     def in_flow_set(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
@@ -238,16 +281,54 @@ class HybridNonconvex2D:
         return self.exit_region(x, obs)
 
     def jump_set_m(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
-        """J_m = (W ∖ int D_{ra+γ}(O^M_W)) ∪ ER^h_m ∪ B_δ(0), (4.21)."""
-        if obs.k < 0 or obs.d >= self._band:
+        """J_m = (W ∖ int D_{ra+γ}(O^M_W)) ∪ ER^h_m ∪ B_δ(0), (4.21); with
+        ``band_exit = "alpha"`` the first set is W ∖ int D_{ra+α}(O^M_W) (Algorithm 4)."""
+        if obs.k < 0 or obs.d >= self._band_exit:
             return True
         if math.hypot(float(x[0]), float(x[1])) <= self.params.delta:
             return True
         return self.exit_with_progress(x, q, obs)
 
     def flow_set_m(self, x: NDArray[np.float64], q: NonconvexState, obs: Observation) -> bool:
-        """F_m = (R_l ∪ R_−m ∪ R_m ∪ R_a) ∖ ER^h_m — the band minus ER^h_m, (4.24)."""
-        return self.in_band(obs) and not self.exit_with_progress(x, q, obs)
+        """F_m = (R_l ∪ R_−m ∪ R_m ∪ R_a) ∖ ER^h_m — the band minus ER^h_m, (4.24); with
+        ``band_exit = "alpha"`` the band reaches out to ra + α (Algorithm 4)."""
+        if obs.k < 0 or obs.d > self._band_exit:
+            return False
+        return not self.exit_with_progress(x, q, obs)
+
+
+def band_keeping_lambda(rho: float, gamma: float, gamma_s: float) -> float:
+    """λ(ϱ) of the band keeping (4.44), (4.46) centred on the landing level ϱ = γs.
+
+    0 on [γs/2, γs + (γ − γs)/2]; 1 → 0 linearly on [0, γs/2]; 0 → −1 linearly on
+    [γs + (γ − γs)/2, γ]; clamped to [−1, 1] outside [0, γ].  With γs = γ/2 this is
+    (4.46) with η̄ = γ.  The landing level lies inside the plateau, so the exact flow
+    (which keeps ϱ = γs) never sees λ ≠ 0.
+    """
+    lo = 0.5 * gamma_s
+    hi = gamma_s + 0.5 * (gamma - gamma_s)
+    if rho < lo:
+        return min((lo - rho) / lo, 1.0)
+    if rho <= hi:
+        return 0.0
+    return max((hi - rho) / (gamma - hi), -1.0)
+
+
+def band_keeping_vector(
+    x1: float, x2: float, m: int, obs: Observation, lam: float
+) -> tuple[float, float]:
+    """v_d(x, m) of (4.44), normalised: [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f with
+    f = (x − Π)/‖x − Π‖ (4.45); (0, 0) where f is undefined.  λ = 0 gives v (4.11)."""
+    n1 = x1 - obs.px
+    n2 = x2 - obs.py
+    nn = math.hypot(n1, n2)
+    if nn == 0.0 or not math.isfinite(nn):
+        return (0.0, 0.0)
+    f1 = n1 / nn
+    f2 = n2 / nn
+    c = m * (1.0 - lam * lam)
+    s = math.hypot(lam, c)  # ‖[[λ, c], [−c, λ]] f‖ = √(λ² + c²) ≥ √3/2
+    return ((lam * f1 + c * f2) / s, (-c * f1 + lam * f2) / s)
 
 
 def solver_config(params: Nonconvex2DParams, t_max: float, dt: float) -> SolverConfig:
@@ -287,6 +368,7 @@ CONTROLLER_KEYS = frozenset(
         "direction",
         "dwell_time",
         "max_jumps",
+        "band_exit",
     }
 )
 """The scenario keys of ``type: hybrid_nonconvex_2d`` (besides ``type``)."""
@@ -428,6 +510,13 @@ def params_for_start(
         raise ParameterError(
             "direction", f"must be 1 (clockwise) or -1 (counter-clockwise), got {direction!r}"
         )
+    band_exit = overrides.get("band_exit", "gamma")
+    if band_exit not in BAND_EXITS:
+        raise ParameterError(
+            "band_exit",
+            f"must be gamma (leave avoidance at d ≥ ra + γ, (4.21)) or alpha (at d ≥ ra + α, "
+            f"Algorithm 4), got {band_exit!r}",
+        )
     dwell, max_jumps = jump_settings(overrides)
     check_start(world, reshaped, ra, (float(start[0]), float(start[1])))
     return Nonconvex2DParams(
@@ -443,6 +532,7 @@ def params_for_start(
         direction=int(direction),
         dwell_time=dwell,
         max_jumps=max_jumps,
+        band_exit=str(band_exit),
         reshaped=reshaped,
     )
 
@@ -471,9 +561,13 @@ def check_admissible(
 
 def sensing_defaults(sensing_type: str, noise_std: float) -> dict[str, Any]:
     """From a LiDAR the virtual ring (§4.6.2) keeps the projection unique where
-    Assumption 4.2 fails, so it is not required (``require_assumption_4_2: false``)."""
+    Assumption 4.2 fails, so it is not required (``require_assumption_4_2: false``), and
+    avoidance leaves the band by Algorithm 4's rule, d ≥ ra + α (``band_exit: alpha``;
+    module docstring)."""
     del noise_std
-    return {"require_assumption_4_2": False} if sensing_type == "lidar" else {}
+    if sensing_type == "lidar":
+        return {"require_assumption_4_2": False, "band_exit": "alpha"}
+    return {}
 
 
 def check_start(world: World, reshaped: ReshapedWorld, ra: float, x0: Sequence[float]) -> None:
@@ -645,5 +739,6 @@ def check_report(
                 p.dwell_time if p.dwell_time is not None else "one step (simulation.dt)"
             ),
             "max_jumps": p.max_jumps,
+            "band_exit": p.band_exit,
         },
     }

@@ -34,6 +34,40 @@ uses 1), and the bounds are the robot's, so a larger gain must not exceed them; 
 text says n > 1 but names (1 + cos(θ − θd))/2 = cos²((θ − θd)/2), i.e. n = 1, as the
 factor; n ≥ 1 is accepted and 1 is the default.  With u_mod = 0 (at the target) θd is
 undefined and (ν, ω) = (0, 0).
+
+**Decision (the approach gate, chapter 4)**: (4.47) lets the robot drive at νmax with a
+large heading error whenever ‖u_mod‖ ≫ νmax (κs‖x‖ = 2 m/s: full speed up to 148° off
+θd), so a unicycle that starts, lands or turns near an obstacle heading into it moves
+into it while it turns (measured, Fig. 4.20 settings: a start 5 cm outside D_ra heading
+at a wall in move-to-target reached ϱ = −0.031, a start in the band −0.031, both
+collisions; the loader's landing rule never saw them).  Chapter 4's UnicycleController
+therefore caps ν by a barrier on the observed ϱ = d(x, O^M) − ra (the reshaped or
+virtual-ring distance, never larger than the true one):
+
+    ν ≤ (ϱ + τ) / (T_h · a),  a = max ⟨(cos ψ, sin ψ), −f⟩ over the headings ψ between θ
+    and θ + ω T_h/2,
+
+applied only when a > 0 (the robot's heading, or where it turns to within T_h/2, has a
+component towards Π); f = (x − Π)/‖x − Π‖ (4.45), T_h = ``approach_horizon`` (0.5 s),
+τ = :data:`APPROACH_RESERVE` (0.5 mm).  With ν held for a period T ≤ T_h/2 the
+observed ϱ + τ shrinks by at most a factor 1 − T/T_h per period, so ϱ stays above −τ
+whatever the start pose, the mode or the landing heading; ν = 0 makes the robot turn in
+place (ω is unchanged) until it no longer faces the obstacle.  The gate acts only below
+ϱ = νmax T_h − τ (7.5 cm for the Burger) and only while approaching: at the landing level
+γs of the shipped settings it is idle.  :func:`unicycle_check` refuses a control period
+above T_h/2 and verifies the gated landing on a straight wall
+(:func:`flat_wall_overshoot`) stays above ϱ = −:data:`CLEARANCE_TOLERANCE` (1 mm): the
+chapter-4 promise is clearance ≥ rs − 1 mm, not merely no contact.  A start anywhere in
+V_ra is thereby handled (no start-in-band refusal is needed): in the band it jumps to
+avoidance at once when ξ ∈ J_0 and the gate holds it off the wall while it turns.
+
+**Decision (a decisive turn, chapter 4)**: (4.48) has an equilibrium at θ − θd = π: ω =
+−κω ωmax sin(π) = 0 and ν = 0 by (4.47).  The band keeping reaches it — a robot that
+drives out along f past ϱ = γ (λ = −1, u_mod = −κr f) faces exactly away from θd — and
+then stands still for ever (measured: one stalled run of 939 at the Fig. 4.20 settings).
+With chapter 4 the turn rate is therefore ω = −κω ωmax sgn(sin(θ − θd)) whenever
+cos(θ − θd) < 0 (facing away by more than 90°), (4.48) otherwise: continuous at ±90°,
+a faster turn when facing away, and a tie broken counter-clockwise.  ν is (4.47)'s.
 """
 
 from __future__ import annotations
@@ -56,6 +90,12 @@ TURTLEBOT3_BURGER_MAX_TURN_RATE = 2.84
 """ω_max of the Turtlebot3 Burger (rad/s), §4.7.1 and SPEC §2."""
 TURTLEBOT3_BURGER_RADIUS = 0.105
 """The Burger's footprint radius r (m)."""
+DEFAULT_APPROACH_HORIZON = 0.5
+"""T_h of the approach gate (s): the observed ϱ + τ may be closed at rate (ϱ + τ)/T_h."""
+APPROACH_RESERVE = 5e-4
+"""τ of the approach gate (m): the barrier sits at ϱ = −τ, inside the 1 mm tolerance."""
+CLEARANCE_TOLERANCE = 1e-3
+"""The chapter-4 unicycle keeps ϱ ≥ −this (true clearance ≥ rs − 1 mm)."""
 
 
 def _finite_positive(key: str, value: Any) -> float:
@@ -82,9 +122,11 @@ class UnicycleParams:
     kappa_nu: float = 1.0
     kappa_omega: float = 1.0
     n: int = 1
+    approach_horizon: float = DEFAULT_APPROACH_HORIZON
+    """T_h of the chapter-4 approach gate (s; module docstring)."""
 
     def __post_init__(self) -> None:
-        for key in ("max_speed", "max_turn_rate", "kappa_nu", "kappa_omega"):
+        for key in ("max_speed", "max_turn_rate", "kappa_nu", "kappa_omega", "approach_horizon"):
             object.__setattr__(self, key, _finite_positive(key, getattr(self, key)))
         n = self.n
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
@@ -135,12 +177,14 @@ def band_keeping_field(
 
 
 def velocity_mapping(
-    theta: float, u_mod: Sequence[float], params: UnicycleParams
+    theta: float, u_mod: Sequence[float], params: UnicycleParams, decisive_turn: bool = False
 ) -> tuple[float, float]:
     """(ν, ω) of (4.47)–(4.48) for heading θ and the planar velocity u_mod.
 
     θd = atan2(u_mod); ν = κν min(‖u_mod‖ cos^{2n}((θ − θd)/2), νmax) ∈ [0, νmax];
     ω = −κω ωmax sin(θ − θd) ∈ [−ωmax, ωmax] (both clamped to the robot's bounds).
+    ``decisive_turn`` (chapter 4, module docstring): facing away from θd by more than
+    90°, ω = −κω ωmax sgn(sin(θ − θd)) (sgn 0 = −1, i.e. turn counter-clockwise).
     """
     u1 = float(u_mod[0])
     u2 = float(u_mod[1])
@@ -155,8 +199,52 @@ def velocity_mapping(
     nu_max = params.max_speed
     nu = params.kappa_nu * min(speed * c2n, nu_max)
     w_max = params.max_turn_rate
-    omega = -params.kappa_omega * w_max * math.sin(e)
+    se = math.sin(e)
+    if decisive_turn and math.cos(e) < 0.0:
+        se = 1.0 if se > 0.0 else -1.0
+    omega = -params.kappa_omega * w_max * se
     return (min(nu, nu_max), max(-w_max, min(omega, w_max)))
+
+
+def approach_gate(
+    nu: float,
+    omega: float,
+    theta: float,
+    f_angle: float,
+    rho: float,
+    horizon: float,
+    reserve: float = APPROACH_RESERVE,
+) -> float:
+    """ν capped by the approach barrier (module docstring): with ``f_angle`` the angle of
+    f = (x − Π)/‖x − Π‖ and ϱ = ``rho``, the worst approach rate a over the headings
+    between θ and θ + ω·``horizon``/2 must satisfy ν·a ≤ (ϱ + τ)/``horizon``."""
+    if not nu > 0.0:
+        return nu
+    toward = f_angle + math.pi  # the heading straight at Π
+    sweep = 0.5 * horizon * omega
+    a = max(math.cos(theta - toward), math.cos(theta + sweep - toward))
+    # the sweep passes straight at Π: a = 1
+    lo = min(0.0, sweep)
+    hi = max(0.0, sweep)
+    off = math.remainder(toward - theta, 2.0 * math.pi)
+    if any(lo <= off + k * 2.0 * math.pi <= hi for k in (-1, 0, 1)):
+        a = 1.0
+    if a <= 0.0:
+        return nu
+    room = rho + reserve
+    if room <= 0.0:
+        return 0.0
+    return min(nu, room / (horizon * a))
+
+
+def _gate_terms(x: NDArray[np.float64], obs: Observation) -> tuple[float, float] | None:
+    """(angle of f, ‖x − Π‖) of an observation; None where f is undefined."""
+    n1 = float(x[0]) - obs.px
+    n2 = float(x[1]) - obs.py
+    nn = math.hypot(n1, n2)
+    if nn == 0.0 or not math.isfinite(nn):
+        return None
+    return (math.atan2(n2, n1), nn)
 
 
 def turn_in_depth(
@@ -195,7 +283,6 @@ def turn_in_depth(
     return depth
 
 
-@lru_cache(maxsize=64)
 def flat_wall_overshoot(
     params: UnicycleParams,
     gamma: float,
@@ -203,8 +290,27 @@ def flat_wall_overshoot(
     kappa_r: float,
     control_rate: float | None = None,
     n_headings: int = 37,
+    gated: bool = True,
 ) -> float:
-    """The lowest ϱ a chapter-4 unicycle reaches after landing on a straight wall.
+    """The lowest ϱ a chapter-4 unicycle reaches after landing on a straight wall: the
+    first value of :func:`flat_wall_extent`."""
+    return flat_wall_extent(params, gamma, gamma_s, kappa_r, control_rate, n_headings, gated)[0]
+
+
+@lru_cache(maxsize=64)
+def flat_wall_extent(
+    params: UnicycleParams,
+    gamma: float,
+    gamma_s: float,
+    kappa_r: float,
+    control_rate: float | None = None,
+    n_headings: int = 37,
+    gated: bool = True,
+) -> tuple[float, float]:
+    """(lowest, highest) ϱ a chapter-4 unicycle reaches after landing on a straight wall.
+
+    ``gated``: with the approach gate and the decisive turn of :class:`UnicycleController`
+    (the default; False gives the bare mapping (4.47)–(4.48)).
 
     The closed loop (4.44)–(4.48) in wall coordinates (ϱ the distance to D_ra, θ the
     heading from the tangent of circulation): ϱ̇ = ν sin θ, θ̇ = ω, with θd = the angle of
@@ -223,6 +329,7 @@ def flat_wall_overshoot(
     per_tick = 1 if period is None else round(period / dt)
     lags = (0.0,) if period is None else (0.0, 1.0)
     lowest = math.inf
+    highest = -math.inf
     for i in range(n_headings):
         phi0 = math.pi * i / (n_headings - 1)
         for lag in lags:
@@ -234,25 +341,33 @@ def flat_wall_overshoot(
                 if k % per_tick == 0:
                     lam = band_lambda(rho, gamma)
                     c = 1.0 - lam * lam
-                    nu, w = velocity_mapping(th, (kappa_r * c, kappa_r * lam), params)
+                    nu, w = velocity_mapping(
+                        th, (kappa_r * c, kappa_r * lam), params, decisive_turn=gated
+                    )
+                    if gated:
+                        nu = approach_gate(nu, w, th, 0.5 * math.pi, rho, params.approach_horizon)
                 rho += dt * nu * math.sin(th)
                 th += dt * w
                 if rho < lowest:
                     lowest = rho
-    return lowest
+                if rho > highest:
+                    highest = rho
+    return (lowest, highest)
 
 
 def unicycle_check(
     controller_params: Any, params: UnicycleParams, control_rate: float | None
 ) -> None:
-    """Refuse a band too thin for the unicycle's turn at the landing (ParameterError).
+    """Refuse settings the unicycle cannot keep safe (ParameterError).
 
     The point robot turns at once when it lands at ϱ = γs; the unicycle overshoots.
-    Chapter 4: the lowest ϱ of :func:`flat_wall_overshoot` (the band-keeping loop on a
-    straight wall, every landing heading) must stay above −rs, so the body stays clear
-    and the safety margin takes the overshoot.  Chapter 3 (no band keeping): the bound
-    γs + rs > :func:`turn_in_depth` with ‖u‖ unbounded.  Neither covers a start inside
-    the band facing the obstacle.
+    Chapter 4: the approach gate (module docstring) needs ν held no longer than T_h/2,
+    so a control period 1/control_rate above ``approach_horizon``/2 is refused; and the
+    lowest ϱ of :func:`flat_wall_overshoot` (the gated band-keeping loop on a straight
+    wall, every landing heading) must stay above −:data:`CLEARANCE_TOLERANCE`, so the
+    true clearance stays ≥ rs − 1 mm.  The gate covers starts too (any pose in V_ra).
+    Chapter 3 (no band keeping, no gate): the bound γs + rs > :func:`turn_in_depth` with
+    ‖u‖ unbounded; it does not cover a start inside the band facing the obstacle.
     """
     gamma_s = float(controller_params.gamma_s)
     rs = float(controller_params.rs)
@@ -263,16 +378,39 @@ def unicycle_check(
     )
     kappa_r = getattr(controller_params, "kappa_r", None)
     if kappa_r is not None:
-        low = flat_wall_overshoot(
-            params, float(controller_params.gamma), gamma_s, float(kappa_r), control_rate
+        horizon = params.approach_horizon
+        if control_rate is not None and not 1.0 / control_rate <= 0.5 * horizon:
+            raise ParameterError(
+                "simulation.control_rate",
+                f"the unicycle's approach gate holds ν for one control period, which must "
+                f"not exceed T_h/2 = {0.5 * horizon:.4g} s (approach_horizon {horizon:g} s): "
+                f"{control_rate:g} Hz is too slow; raise control_rate to at least "
+                f"{2.0 / horizon:.4g} Hz",
+            )
+        gamma = float(controller_params.gamma)
+        low, high = flat_wall_extent(params, gamma, gamma_s, float(kappa_r), control_rate)
+        exit_rho = (
+            float(controller_params.alpha)
+            if getattr(controller_params, "band_exit", "gamma") == "alpha"
+            else gamma
         )
-        if not low > -rs:
+        if not high < exit_rho:
+            raise ParameterError(
+                "gamma",
+                f"the band is too thin for the unicycle: {limits}, landing at γs = "
+                f"{gamma_s:.4g} on a straight wall it swings out to ϱ = {high:.4g}, beyond "
+                f"the band's exit at ϱ = {exit_rho:.4g} (it would leave avoidance without "
+                f"progress); raise gamma (below α − ra) or lower kappa_r towards max_speed",
+            )
+        tol = CLEARANCE_TOLERANCE
+        if not low > -tol:
             raise ParameterError(
                 "gamma_s",
                 f"the band is too thin for the unicycle: {limits}, landing at γs = "
-                f"{gamma_s:.4g} on a straight wall it reaches ϱ = {low:.4g} < −rs = "
-                f"{-rs:.4g} (its body would touch the obstacle); raise gamma_s (and gamma, "
-                f"below α − ra), lower kappa_r towards max_speed, or raise control_rate",
+                f"{gamma_s:.4g} on a straight wall it reaches ϱ = {low:.4g} < −{tol:g} "
+                f"(clearance below rs − {tol:g} m = {rs - tol:.4g}); raise gamma_s (and "
+                f"gamma, below α − ra), lower kappa_r towards max_speed, or raise "
+                f"control_rate",
             )
         return
     depth = turn_in_depth(params, control_rate)
@@ -351,9 +489,19 @@ class UnicycleController:
         return (float(u[0]), float(u[1]))
 
     def command(self, pose: NDArray[np.float64], q: Any, obs: Observation) -> tuple[float, float]:
-        """(ν, ω) for the pose in discrete state q, given the observation at pose[:2]."""
+        """(ν, ω) for the pose in discrete state q, given the observation at pose[:2]:
+        (4.47)–(4.48), then (chapter 4) the approach gate (module docstring)."""
         x = pose[:2]
-        return velocity_mapping(float(pose[2]), self.u_mod(x, q, obs), self.params)
+        theta = float(pose[2])
+        ch4 = self.chapter == 4
+        nu, omega = velocity_mapping(theta, self.u_mod(x, q, obs), self.params, ch4)
+        if ch4 and obs.k >= 0:
+            terms = _gate_terms(x, obs)
+            if terms is not None:
+                nu = approach_gate(
+                    nu, omega, theta, terms[0], obs.d - self._ra, self.params.approach_horizon
+                )
+        return (nu, omega)
 
     def step(
         self, pose: ArrayLike, q: Any, perception: Perception2D
@@ -366,7 +514,7 @@ class UnicycleController:
         obs = observe_at(perception, p)
         if self.controller.in_jump_set(x, q, obs):
             q = self.controller.jump(x, q, obs)
-        return velocity_mapping(float(p[2]), self.u_mod(x, q, obs), self.params), q
+        return self.command(p, q, obs), q
 
 
 _TAKES_HEADING: dict[type, bool] = {}

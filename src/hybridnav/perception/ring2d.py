@@ -40,12 +40,28 @@ blocked.  (A test on the raw returns alone lets move-to-target carry the robot i
 gap the ring has filled, where its distance to the reshaped boundary falls below ra
 before the landing region is met — measured: a landing at d = 0.22 < ra = 0.3 and a
 grazing run at σ = 10 mm on a generated world.)
+
+**Decision (conservative distances from a smoothed scan)**: averaging w beams
+(``smoothing_beams``, 5 by default under noise) over-estimates ranges near a convex
+corner — the corner beam is averaged with longer ones on both faces: measured +6 to
++7 mm on d and +9 mm on seg_d at 0.2–0.4 m, 1°, w = 5, without noise.  An over-estimated
+seg_d let move-to-target carry the point robot past a corner its straight path cuts
+(ϱ = −4.2 mm on a generated world at σ = 10 mm), and an over-estimated d let the
+unicycle's approach gate admit a turn that ended 2.9 mm inside D_ra at a star's tip.
+With smoothing, d and seg_d are therefore the smaller of the smoothed and the unsmoothed
+scan's: the raw returns have no corner bias, and their noise lowers their minimum (an
+extreme value, about −1σ to −2σ), so every test errs towards "closer": towards a
+landing, which Theorem 4.1 tolerates (h ← x, and the next exit still needs ε progress),
+and towards a band level a little farther out.  Π (the direction of f) stays smoothed.
+What remains is the scan's resolution: a convex tip of angle φ that falls between two
+beams at range ρ is missed by up to ρΔθ/(2 tan(φ/2)) (6.5 mm at 0.35 m, 1°, φ = 53°);
+no processing of the returns recovers it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -708,6 +724,21 @@ class RingScanPerception(ScanPerception):
 
     ring_radius: float | None = None
 
+    _unsmoothed: ScanPerception = field(init=False, repr=False, compare=False)
+    """This perception's chapter-3 part without smoothing (the conservative d, seg_d)."""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        plain = ScanPerception(
+            self.radius,
+            self.safety_margin,
+            self.gamma,
+            segment_gap=self.gap,
+            tie_tolerance=self.tie,
+            smoothing_beams=1,
+        )
+        object.__setattr__(self, "_unsmoothed", plain)
+
     @property
     def vr(self) -> float:
         """The ring radius in use."""
@@ -716,8 +747,15 @@ class RingScanPerception(ScanPerception):
     def observe_scan(
         self, scan: LaserScan, x: NDArray[np.float64], heading: float = 0.0
     ) -> Observation:
-        """The observation at x: Algorithm 4's raw quantities, then the ring (4.40)–(4.42)."""
+        """The observation at x: Algorithm 4's raw quantities, then the ring (4.40)–(4.42).
+
+        With smoothing, d and seg_d are the smaller of the smoothed and the unsmoothed
+        scan's (module docstring, "Decision (conservative distances from a smoothed
+        scan)")."""
         raw = super().observe_scan(scan, x, heading)
+        if self.smoothing_beams > 1 and raw.k >= 0:
+            plain = ScanPerception.observe_scan(self._unsmoothed, scan, x, heading)
+            raw = raw._replace(d=min(raw.d, plain.d), seg_d=min(raw.seg_d, plain.seg_d))
         vr = self.vr
         if raw.k < 0 or not raw.d < vr:
             return raw
@@ -761,4 +799,4 @@ class RingScanPerception(ScanPerception):
                 max(self.tie, 1e-3 * vr),
             ),
         )
-        return Observation(vr - t, raw.k, px, py, contacts, seg_d)
+        return Observation(min(vr - t, raw.d), raw.k, px, py, contacts, seg_d)

@@ -210,6 +210,9 @@ class NavigatorSettings:
             epsilon=epsilon,
             delta=pos("delta"),
             direction=int(self.direction),
+            # from a LiDAR, avoidance ends at d ≥ ra + α (Algorithm 4, line 26), as the
+            # scenario loader's sensing default for chapter 4 from a scan
+            band_exit="alpha",
         )
 
     def unicycle_params(self) -> Any:
