@@ -194,11 +194,14 @@ def _sensor_of(scenario: Scenario, result: ScenarioResult) -> tuple[Any, Any] | 
         range=sens.range,
         resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
         noise_std=sens.noise_std,
+        dropout=sens.dropout,
     )
     from hybridnav.runner import smoothing_beams
 
     p = result.runs[0].params
-    return lidar, ScanPerception(p.r, p.rs, p.gamma, smoothing_beams=smoothing_beams(sens))
+    return lidar, ScanPerception(
+        p.r, p.rs, p.gamma, smoothing_beams=smoothing_beams(sens), noise_std=sens.noise_std
+    )
 
 
 def reproduce(

@@ -377,6 +377,7 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
             range=sens.range,
             resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
             noise_std=sens.noise_std,
+            dropout=sens.dropout,
         )
         rng = np.random.default_rng([sens.seed, index])
         fam = family(scenario.controller_type)
@@ -384,7 +385,11 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
             scan_perception = fam.scan_perception(params, smoothing_beams(sens))
         else:
             scan_perception = ScanPerception(
-                params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams(sens)
+                params.r,
+                params.rs,
+                params.gamma,
+                smoothing_beams=smoothing_beams(sens),
+                noise_std=sens.noise_std,
             )
         return SimulatedScanPerception(scenario.world, lidar, scan_perception, rng)
     # -- 3D lidar (chapter 5, Algorithm 5): a point cloud per control update -------------
@@ -411,6 +416,7 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
                 else DEFAULT_ELEVATION_RESOLUTION_DEG
             ),
             noise_std=sens.noise_std,
+            dropout=sens.dropout,
         )
         rng = np.random.default_rng([sens.seed, index])
         cloud_perception = ScanPerception3D(params.r, params.rs, params.gamma)

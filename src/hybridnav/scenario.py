@@ -6,17 +6,28 @@ stages, and the first violation found is raised as a
 :class:`~hybridnav.errors.ScenarioError` naming the file, the dotted key
 (``obstacles[2].disk.radius``, ``robot.starts[1]``, ``controller.gamma``) and the rule:
 
-1. YAML syntax (with line and column) and duplicate keys;
+1. YAML syntax (with line and column) and duplicate keys, read as YAML 1.2 reads
+   numbers (``1e-3`` is a number, ``1:30`` is not), the file's size, nesting depth and
+   number of values bounded (:data:`MAX_FILE_CHARS`, :data:`MAX_DEPTH`,
+   :data:`MAX_NODES`);
 2. the schema (pydantic models with ``extra="forbid"`` and strict types — a string where
    a number belongs is refused, so is ``.inf``);
 3. rules between keys: the dimension and the length of every coordinate vector, one
    shape key per obstacle, ``start`` xor ``starts``, keys that only apply to another
    model, sensor or controller, what this version does not implement yet;
-4. the geometry: each shape is built (its constructor's ``ValueError`` is reported at
-   that obstacle), the world is translated so the target is the origin, and no start
-   and no target may lie inside an obstacle or outside the workspace;
-5. the controller's own rules, for every start (``params_for_start`` of the controller
-   module: Assumption 3.1, the admissible ranges of rs, γ, γs, γa, starts in W_ra).
+4. bounds on magnitudes and work (:func:`_magnitudes`, :func:`_work`): every number at
+   most 10⁶, every length at least 10⁻⁶ of the world's extent, the integration steps,
+   gains against dt, LiDAR beams and rays, the chapter-4 boundary samples;
+5. the geometry: each shape is built (a polygon's degeneracy and self-crossings are
+   reported in our words, with its vertices' indices), the world is translated so the
+   target is the origin, and no start and no target may lie inside an obstacle or
+   outside the workspace;
+6. the controller's own rules, for every start (``params_for_start`` of the controller
+   module: Assumption 3.1, the admissible ranges of rs, γ, γs, γa, starts in W_ra), then
+   the LiDAR's beam spacing against ra = r + rs (:func:`beam_gap_check`).
+
+Every input ends in a :class:`Scenario` or a :class:`~hybridnav.errors.ScenarioError`:
+no other exception, and no load that does not end (``tests/test_scenario_fuzz.py``).
 
 Shipped scenarios live in the package (``hybridnav/scenarios/*.yaml``) and are loaded by
 name: ``load_scenario("fig3-7")``.
@@ -293,6 +304,8 @@ class Nonconvex2DKeys(_Model):
     direction: Literal[1, -1] | None = None
     dwell_time: NonNegative | None = None
     max_jumps: Annotated[int, Field(ge=1)] | None = None
+    band_exit: Literal["gamma", "alpha"] | None = None
+    """An addition: leave avoidance at d ≥ ra + γ (4.21) or at d ≥ ra + α (Algorithm 4)."""
 
 
 # -- the SPEC §4 baselines (control/baselines/families.py) ---------------------------------
@@ -352,6 +365,8 @@ class SensingModel(_Model):
     noise_std: NonNegative = 0.0
     seed: Annotated[int, Field(ge=0)] = 0
     smoothing_beams: Annotated[int, Field(ge=1)] | None = None
+    dropout: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
+    """lidar only (an addition): the probability that a beam is dropped (NaN range)."""
 
 
 class SimulationModel(_Model):
@@ -363,6 +378,8 @@ class SimulationModel(_Model):
     goal_tolerance: Positive = 0.05
     stall_window: Positive | None = 10.0
     stall_distance: Positive = 0.01
+    max_wall_time: Positive = 600.0
+    """An addition: the wall-clock seconds one run may take before it is stopped."""
 
 
 class ScenarioFile(_Model):
@@ -426,6 +443,9 @@ class SimulationSpec:
     """A run that stays within ``stall_distance`` of one point this long, away from the
     target, ends ``stalled`` (SPEC §5); None: never."""
     stall_distance: float = 0.01
+    max_wall_time: float = 600.0
+    """Wall-clock seconds one run may take (an addition): a run still going after this
+    long is stopped."""
 
 
 @dataclass(frozen=True)
@@ -441,6 +461,8 @@ class SensingSpec:
     smoothing_beams: int | None = None
     """Beams averaged into each range before the perception's minimum (None: 5 with
     noise, 1 without)."""
+    dropout: float = 0.0
+    """Probability in [0, 1) that a beam is dropped: its range is NaN (an addition)."""
 
 
 @dataclass(frozen=True)
@@ -486,15 +508,79 @@ class Scenario:
 # YAML with duplicate-key detection and line lookup.
 # --------------------------------------------------------------------------------------
 
+MAX_FILE_CHARS = 1_000_000
+"""A scenario file is at most this many characters (1 MB)."""
+
+MAX_DEPTH = 64
+"""Mappings and lists nest at most this deep (a scenario needs 5 levels)."""
+
+MAX_NODES = 100_000
+"""The document holds at most this many values (numbers, strings, lists, mappings),
+every alias expanded (``&a``/``*a`` repeat a value without copying it: a few lines can
+stand for 10⁹ values).  100,000 values load in about a second."""
+
+_INT_12 = re.compile(r"(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)\Z")
+_FLOAT_12 = re.compile(
+    r"(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))\Z"
+)
+_INT_TAG = "tag:yaml.org,2002:int"
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_SEXAGESIMAL = re.compile(r"[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?")
+_MAX_DIGITS = 400
+"""An integer literal longer than this is refused (a float overflows at 309 digits)."""
+
 
 class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping."""
+    """SafeLoader that refuses a key given twice in one mapping, nesting deeper than
+    :data:`MAX_DEPTH`, and reads numbers as YAML 1.2 does.
+
+    PyYAML resolves numbers by YAML 1.1: ``1e-3`` (no dot) is a string there, ``1:30`` is
+    the base-60 number 90, ``017`` is octal 15 and ``1_000`` is 1000.  Here a plain
+    scalar is an integer when it matches ``[-+]?[0-9]+`` (decimal), ``0o17`` or ``0x1F``,
+    and a float when it matches the YAML 1.2 core schema (``1e-3``, ``1E-3``, ``.5``,
+    ``5.``, ``-2.5e+3``, ``.inf``, ``.nan``); anything else — ``1:30``, ``1_000`` — stays a
+    string and the schema refuses it where a number belongs.
+    """
+
+    yaml_implicit_resolvers = {  # noqa: RUF012 - PyYAML's class attribute, replaced
+        first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                event = self.peek_event()
+                raise yaml.composer.ComposerError(
+                    None,
+                    None,
+                    f"mappings and lists nest more than {MAX_DEPTH} levels deep "
+                    "(a scenario needs 5)",
+                    event.start_mark,
+                )
+            node: yaml.Node | None = super().compose_node(parent, index)
+            return node
+        finally:
+            self._depth -= 1
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: dict[Any, int] = {}
         for key_node, _ in node.value:
-            if not isinstance(key_node, yaml.ScalarNode):
+            if key_node.tag == "tag:yaml.org,2002:merge":  # <<: *defaults (merged below)
                 continue
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise yaml.constructor.ConstructorError(
+                    None,
+                    None,
+                    "a key must be a plain name, not a list or a mapping",
+                    key_node.start_mark,
+                )
             key = self.construct_object(key_node, deep=deep)
             line = key_node.start_mark.line + 1
             if key in seen:
@@ -507,22 +593,201 @@ class _StrictLoader(yaml.SafeLoader):
             seen[key] = line
         return super().construct_mapping(node, deep=deep)
 
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        text = str(self.construct_scalar(node)).strip()
+        digits = text.lstrip("+-")
+        if len(digits) > _MAX_DIGITS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"an integer of {len(digits)} digits is too large", node.start_mark
+            )
+        try:
+            if digits[:2] in ("0o", "0x"):
+                sign = -1 if text.startswith("-") else 1
+                return sign * int(digits[2:], 8 if digits[1] == "o" else 16)
+            return int(text, 10)
+        except ValueError:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{text!r} is not an integer", node.start_mark
+            ) from None
+
+    def construct_yaml_float(self, node: yaml.ScalarNode) -> float:
+        text = str(self.construct_scalar(node)).strip()
+        low = text.lower()
+        if low in (".inf", "+.inf", "-.inf", ".nan"):
+            value = math.nan if low == ".nan" else math.inf
+            return -value if low.startswith("-") else value
+        if len(text) > _MAX_DIGITS or not _FLOAT_12.fullmatch(text):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{text[:40]!r} is not a number", node.start_mark
+            )
+        return float(text)
+
+    def construct_yaml_timestamp(self, node: yaml.ScalarNode) -> Any:
+        try:
+            return super().construct_yaml_timestamp(node)
+        except ValueError as e:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{node.value!r} is not a valid date ({e})", node.start_mark
+            ) from None
+
+
+_StrictLoader.add_implicit_resolver(_INT_TAG, _INT_12, list("-+0123456789"))
+_StrictLoader.add_implicit_resolver(_FLOAT_TAG, _FLOAT_12, list("-+.0123456789"))
+_StrictLoader.add_constructor(_INT_TAG, _StrictLoader.construct_yaml_int)
+_StrictLoader.add_constructor(_FLOAT_TAG, _StrictLoader.construct_yaml_float)
+_StrictLoader.add_constructor("tag:yaml.org,2002:timestamp", _StrictLoader.construct_yaml_timestamp)
+
+
+def _expanded_size(root: yaml.Node) -> int | None:
+    """The number of values of the document with every alias expanded, counted up to
+    ``MAX_NODES + 1``; None when an alias refers to a value that contains it (a cycle)."""
+    size: dict[int, int] = {}
+    on_path: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        children: list[yaml.Node] = []
+        if isinstance(node, yaml.SequenceNode):
+            children = list(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            children = [n for pair in node.value for n in pair]
+        if done:
+            on_path.discard(key)
+            size[key] = min(MAX_NODES + 1, 1 + sum(size[id(c)] for c in children))
+            continue
+        if key in size:
+            continue
+        if key in on_path:
+            return None
+        on_path.add(key)
+        stack.append((node, True))
+        for c in children:
+            if id(c) in on_path:
+                return None
+            if id(c) not in size:
+                stack.append((c, False))
+    return size[id(root)]
+
+
+_CParser: Any
+try:  # libyaml's parser and composer, several times faster than PyYAML's own
+    import yaml._yaml as _libyaml
+
+    _CParser = _libyaml.CParser
+except ImportError:  # pragma: no cover - PyYAML built without libyaml
+    _CParser = None
+
+
+if _CParser is not None:
+
+    class _CStrictLoader(_CParser, _StrictLoader):
+        """:class:`_StrictLoader` on libyaml's parser (its resolver and constructor)."""
+
+        def __init__(self, stream: str) -> None:
+            _CParser.__init__(self, stream)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            self._depth = 0
+
+
+def _prescan(text: str, file: str) -> None:
+    """Nesting depth and number of values from libyaml's event stream (iterative),
+    before libyaml's composer (recursive in C) builds the node tree."""
+    assert _CParser is not None
+    parser = _CParser(text)
+    depth = events = 0
+    try:
+        while True:
+            ev = parser.get_event()
+            events += 1
+            if isinstance(ev, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+                depth += 1
+                if depth > MAX_DEPTH:
+                    mark = ev.start_mark
+                    raise ScenarioError(
+                        file,
+                        f"line {mark.line + 1}, column {mark.column + 1}" if mark else _TOP_KEY,
+                        f"invalid YAML: mappings and lists nest more than {MAX_DEPTH} levels "
+                        "deep (a scenario needs 5)",
+                    )
+            elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+                depth -= 1
+            elif isinstance(ev, yaml.StreamEndEvent):
+                return
+            if events > 2 * MAX_NODES:  # a value is 1 event, a list or mapping 2
+                raise ScenarioError(file, _TOP_KEY, _too_many_values())
+    finally:
+        parser.dispose()
+
+
+def _too_many_values() -> str:
+    return (
+        f"the document holds more than {MAX_NODES:,} values (numbers, strings, lists, "
+        "mappings; aliases *name expanded)"
+    )
+
 
 def _read_yaml(text: str, file: str) -> tuple[Any, yaml.Node | None]:
     """The document's data and its node tree (for line numbers)."""
-    loader = _StrictLoader(text)
+    if len(text) > MAX_FILE_CHARS:
+        raise ScenarioError(
+            file,
+            _FILE_KEY,
+            f"is {len(text):,} characters long; a scenario file has at most {MAX_FILE_CHARS:,}",
+        )
     try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as e:
+        line = text.count("\n", 0, e.start) + 1
+        raise ScenarioError(
+            file,
+            f"line {line}, column {e.start - (text.rfind(chr(10), 0, e.start) + 1) + 1}",
+            f"the text holds U+{ord(text[e.start]):04X}, a lone surrogate, which is not a "
+            "character: a scenario file is UTF-8 text",
+        ) from None
+    loader: Any = None
+    try:
+        if _CParser is not None:
+            _prescan(text, file)
+            loader = _CStrictLoader(text)
+        else:  # pragma: no cover - PyYAML built without libyaml
+            loader = _StrictLoader(text)
         node = loader.get_single_node()
+        if node is not None:
+            n = _expanded_size(node)
+            if n is None:
+                raise ScenarioError(
+                    file,
+                    _TOP_KEY,
+                    "invalid YAML: an alias (*name) refers to a value that contains it",
+                )
+            if n > MAX_NODES:
+                raise ScenarioError(file, _TOP_KEY, _too_many_values())
         data = loader.construct_document(node) if node is not None else None
+    except yaml.reader.ReaderError as e:
+        position = max(0, min(int(e.position), len(text)))
+        line = text.count("\n", 0, position) + 1
+        column = position - (text.rfind("\n", 0, position) + 1) + 1
+        char = e.character if isinstance(e.character, int) else ord(str(e.character)[:1] or "?")
+        raise ScenarioError(
+            file,
+            f"line {line}, column {column}",
+            f"the file contains the control character U+{char:04X}; a scenario file is "
+            "plain text (tabs and line breaks only)",
+        ) from None
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else _TOP_KEY
         what = e.problem or e.context or "invalid YAML"
+        if "maximum nesting depth" in what:  # libyaml's own limit (1000), met first
+            what = f"mappings and lists nest more than {MAX_DEPTH} levels deep (a scenario needs 5)"
         raise ScenarioError(file, where, f"invalid YAML: {what}") from None
     except yaml.YAMLError as e:
         raise ScenarioError(file, _TOP_KEY, f"invalid YAML: {e}") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     return data, node
 
 
@@ -616,9 +881,21 @@ def _describe(value: Any) -> str:
         return "a mapping"
     if isinstance(value, list):
         return "a list"
+    if isinstance(value, int) and len(str(abs(value))) > 30:
+        return f"an integer of {len(str(abs(value)))} digits"
     if isinstance(value, (int, float)):
         return repr(value)
     return f"a {type(value).__name__}"
+
+
+def _sexagesimal_hint(text: str) -> str:
+    """For ``1:30``: YAML 1.1's base-60 reading (90), which this loader does not make."""
+    if not _SEXAGESIMAL.fullmatch(text.strip()):
+        return ""
+    return (
+        " (base-60 numbers such as 1:30 are not read as numbers: write the value in "
+        "plain decimal, e.g. 90 for 1:30)"
+    )
 
 
 def _unknown_key_rule(key: str, allowed: Sequence[str], what: str, where: str = "") -> str:
@@ -646,7 +923,13 @@ def _rule(err: Mapping[str, Any], root: type[BaseModel], loc: Sequence[str | int
         allowed = list(parent.model_fields) if parent is not None else []
         what = "shape key" if parent in (ObstacleModel, WorkspaceModel) else "key"
         return _unknown_key_rule(str(loc[-1]), allowed, what)
+    if kind in ("float_type", "float_parsing", "int_type") and isinstance(value, str):
+        sexagesimal = _sexagesimal_hint(value)
+        if sexagesimal:
+            return f"must be a number, got {_describe(value)}{sexagesimal}"
     if kind in ("float_type", "float_parsing"):
+        if isinstance(value, int) and not isinstance(value, bool):  # beyond the float range
+            return f"must be at most 10⁶ in magnitude, got {_describe(value)}"
         return f"must be a number, got {_describe(value)}"
     if kind in ("int_type", "int_parsing", "int_from_float"):
         return f"must be an integer, got {_describe(value)}"
@@ -655,9 +938,11 @@ def _rule(err: Mapping[str, Any], root: type[BaseModel], loc: Sequence[str | int
     if kind == "finite_number":
         return f"must be a finite number, got {value!r}"
     if kind == "greater_than":
-        return f"must be greater than {_num(ctx.get('gt'))}, got {value!r}"
+        return f"must be greater than {_num(ctx.get('gt'))}, got {_describe(value)}"
+    if kind == "less_than":
+        return f"must be less than {_num(ctx.get('lt'))}, got {_describe(value)}"
     if kind == "greater_than_equal":
-        return f"must be at least {_num(ctx.get('ge'))}, got {value!r}"
+        return f"must be at least {_num(ctx.get('ge'))}, got {_describe(value)}"
     if kind == "too_short":
         n = ctx.get("min_length")
         if loc and loc[-1] == "name":
@@ -848,9 +1133,7 @@ def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
     return params
 
 
-def _points_to_target_frame(
-    params: Mapping[str, Any], target: tuple[float, ...]
-) -> dict[str, Any]:
+def _points_to_target_frame(params: Mapping[str, Any], target: tuple[float, ...]) -> dict[str, Any]:
     """The :data:`POINT_KEYS` of the controller moved by −target, like the world."""
     out = dict(params)
     for key in POINT_KEYS & set(out):
@@ -903,11 +1186,12 @@ def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
                 raise chk.error(
                     ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
                 )
-        if s.noise_std != 0.0:
-            raise chk.error(
-                ("sensing", "noise_std"),
-                f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
-            )
+        for key in ("noise_std", "dropout"):
+            if getattr(s, key) != 0.0:
+                raise chk.error(
+                    ("sensing", key),
+                    f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
+                )
     if s.type not in AVAILABLE_SENSING:
         raise chk.error(
             ("sensing", "type"),
@@ -922,6 +1206,7 @@ def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
         seed=s.seed,
         elevation_resolution_deg=s.elevation_resolution_deg,
         smoothing_beams=s.smoothing_beams,
+        dropout=s.dropout,
     )
 
 
@@ -950,6 +1235,512 @@ def _simulation(doc: ScenarioFile, chk: _Checker) -> SimulationSpec:
         goal_tolerance=s.goal_tolerance,
         stall_window=s.stall_window,
         stall_distance=s.stall_distance,
+        max_wall_time=s.max_wall_time,
+    )
+
+
+# --------------------------------------------------------------------------------------
+# Bounds on magnitudes and on work: every number is finite and of a size this version can
+# compute with, and what a file asks for (integration steps, beams, boundary samples) is
+# bounded before anything is built.  Each bound is refused with the key and the numbers.
+# --------------------------------------------------------------------------------------
+
+MAX_MAGNITUDE = 1e6
+"""Every coordinate, length, time, speed, gain and angle of a file is at most this in
+magnitude (metres, seconds, degrees, 1/s): 1000 km, 11 days."""
+
+MIN_RELATIVE_LENGTH = 1e-6
+"""Every positive length (a radius, a semi-axis, a box side, a polygon edge, rs, γ, α,
+Rs, ...) is at least this fraction of the world's extent L (the side of the box round
+every point of the file, at least 1 m): double precision resolves it in every
+computation on that world."""
+
+MAX_STEPS = 10_000_000
+"""``simulation.t_max / simulation.dt``: the integration steps of one run."""
+
+MAX_BEAMS = 100_000
+"""Beams in one LiDAR scan (2D: 360°/resolution; 3D: azimuths × elevations)."""
+
+MAX_RAYS = 100_000_000
+"""Rays one LiDAR run casts: beams per scan × scans (t_max·control_rate, or t_max/dt in
+the continuous model, where every integration step scans) — about a minute of ray
+casting."""
+
+MAX_BOUNDARY_SAMPLES = 10_000
+"""``hybrid_nonconvex_2d``: points at which the admissibility of α samples the
+boundaries (every α/8 along the obstacles and the workspace, Assumption 4.2)."""
+
+MAX_OBSTACLES = 1_000
+"""Obstacles in one file (the rules between obstacles look at every pair)."""
+
+MAX_VERTICES = 10_000
+"""Vertices of one polygon or polytope."""
+
+MAX_STARTS = 1_000
+"""Starts in one file (one run each)."""
+
+MIN_TURN_RATE = 0.5
+"""``model: unicycle``: κω·ωmax in rad/s (the landing analysis simulates the turn for
+4π/(κω·ωmax) + 1 seconds)."""
+
+MAX_UNICYCLE_GAIN = 1_000.0
+"""``model: unicycle``: κν and κω (dimensionless) and the exponent n."""
+
+MAX_JUMPS = 1_000_000_000
+"""``controller.max_jumps``."""
+
+MAX_SEED = 2**63 - 1
+"""``sensing.seed``."""
+
+LENGTH_KEYS = frozenset(
+    {
+        "safety_margin",
+        "gamma",
+        "gamma_s",
+        "gamma_a",
+        "alpha",
+        "beta",
+        "epsilon",
+        "delta",
+        "rho0",
+        "sensing_range",
+    }
+)
+"""Controller keys that are lengths (metres)."""
+
+RATE_KEYS = frozenset({"kappa", "kappa_s", "kappa_r", "k_att", "gain"})
+"""Controller keys that are gains of a velocity law u = −κx (1/s): κ·dt ≤ 1."""
+
+
+def _shape_box(kind: str, spec: Any) -> list[list[float]]:
+    """Points whose bounding box holds the shape."""
+    if kind == "polygon":
+        return [list(p) for p in spec]
+    if kind == "polytope":
+        return [list(p) for p in spec.vertices]
+    if kind == "box":
+        return [list(spec.min), list(spec.max)]
+    size = spec.radius if hasattr(spec, "radius") else max(spec.semi_axes, default=0.0)
+    return [[c - size for c in spec.center], [c + size for c in spec.center]]
+
+
+def _extent(doc: ScenarioFile) -> tuple[float, str]:
+    """L: the largest side of the box round every point of the file (target, starts,
+    obstacles, workspace), at least 1 m, and which keys span it.  Called once every
+    number is known finite and at most :data:`MAX_MAGNITUDE`."""
+    points: list[tuple[tuple[str | int, ...], list[float]]] = []
+    if doc.target is not None:
+        points.append((("target",), list(doc.target)))
+    if doc.robot.start is not None:
+        points.append((("robot", "start"), list(doc.robot.start)))
+    points.extend((("robot", "starts", i), list(s)) for i, s in enumerate(doc.robot.starts or []))
+    shapes: list[tuple[tuple[str | int, ...], tuple[str, Any]]] = [
+        (("obstacles", i), item.choice()) for i, item in enumerate(doc.obstacles or [])
+    ]
+    if doc.workspace is not None:
+        shapes.append((("workspace",), doc.workspace.choice()))
+    for loc, (kind, spec) in shapes:
+        points.extend(((*loc, kind), p) for p in _shape_box(kind, spec))
+    extent, span = 1.0, ""
+    dim = max((len(p) for _, p in points), default=0)
+    for c in range(dim):
+        values = [(p[c], loc) for loc, p in points if len(p) > c]
+        if values:
+            lo, hi = min(values), max(values)
+            if hi[0] - lo[0] > extent:
+                extent, span = hi[0] - lo[0], f"from {dotted(lo[1])} to {dotted(hi[1])}"
+    return extent, span
+
+
+def _numbers(value: Any, loc: tuple[str | int, ...]) -> Iterator[tuple[tuple[str | int, ...], Any]]:
+    """Every number in a validated model (or list), with its key, depth first."""
+    if isinstance(value, BaseModel):
+        for name in type(value).model_fields:
+            yield from _numbers(getattr(value, name), (*loc, name))
+        for name, v in (value.model_extra or {}).items():
+            yield from _numbers(v, (*loc, name))
+    elif isinstance(value, Mapping):
+        for name, v in value.items():
+            yield from _numbers(v, (*loc, str(name)))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            yield from _numbers(v, (*loc, i))
+    elif isinstance(value, (int, float)) and not isinstance(value, bool):
+        yield loc, value
+
+
+def _magnitudes(doc: ScenarioFile, params: Mapping[str, Any], chk: _Checker) -> float:
+    """Every number of the file finite and at most :data:`MAX_MAGNITUDE`; the counts and
+    integers bounded; every positive length at least ``MIN_RELATIVE_LENGTH·L``.
+    Returns L (:func:`_extent`)."""
+    obstacles = doc.obstacles or []
+    if len(obstacles) > MAX_OBSTACLES:
+        raise chk.error(
+            ("obstacles",), f"has {len(obstacles)} obstacles; at most {MAX_OBSTACLES:,} per file"
+        )
+    starts = doc.robot.starts or []
+    if len(starts) > MAX_STARTS:
+        raise chk.error(
+            ("robot", "starts"), f"has {len(starts)} starts; at most {MAX_STARTS:,} per file"
+        )
+    shapes: list[tuple[tuple[str | int, ...], _OneOf]] = [
+        (("obstacles", i), item) for i, item in enumerate(obstacles)
+    ]
+    if doc.workspace is not None:
+        shapes.append((("workspace",), doc.workspace))
+    for loc, item in shapes:
+        kind, spec = item.choice()
+        points = spec if kind == "polygon" else getattr(spec, "vertices", [])
+        if len(points) > MAX_VERTICES:
+            where = (*loc, kind) if kind == "polygon" else (*loc, kind, "vertices")
+            raise chk.error(
+                where, f"has {len(points):,} vertices; at most {MAX_VERTICES:,} per shape"
+            )
+    integers: dict[tuple[str | int, ...], int] = {
+        ("controller", "max_jumps"): MAX_JUMPS,
+        ("sensing", "seed"): MAX_SEED,
+        ("robot", "n"): int(MAX_UNICYCLE_GAIN),
+        ("sensing", "smoothing_beams"): MAX_BEAMS,
+    }
+    for loc, v in _numbers(doc, ()):
+        if loc in integers:
+            if v > integers[loc]:
+                raise chk.error(loc, f"must be at most {integers[loc]:,}, got {_describe(v)}")
+            continue
+        if isinstance(v, int) and abs(v) > 2**53:
+            raise chk.error(loc, f"must be at most 10⁶ in magnitude, got {v:.3e}")
+        if not math.isfinite(v):  # the schema refuses them; a controller key may be Any
+            raise chk.error(loc, f"must be a finite number, got {v!r}")
+        if abs(v) > MAX_MAGNITUDE:
+            raise chk.error(
+                loc,
+                f"must be at most 10⁶ in magnitude (metres, seconds, degrees, 1/s), got {v!r}",
+            )
+    extent, span = _extent(doc)
+    floor = MIN_RELATIVE_LENGTH * extent
+    world = f"L = {extent:.6g} m, the side of the box round every point of the file" + (
+        f", {span}" if span else ""
+    )
+    lengths: list[tuple[tuple[str | int, ...], float]] = []
+    for loc, item in shapes:
+        kind, spec = item.choice()
+        at = (*loc, kind)
+        if kind in ("disk", "sphere"):
+            lengths.append(((*at, "radius"), spec.radius))
+        elif kind in ("ellipse", "ellipsoid"):
+            lengths.extend(((*at, "semi_axes", j), a) for j, a in enumerate(spec.semi_axes))
+        elif kind == "box":
+            sides = [hi - lo for lo, hi in zip(spec.min, spec.max, strict=False)]
+            lengths.extend(((*at, "max"), d) for d in sides if d > 0.0)
+        elif kind == "polygon":
+            n = len(spec)
+            for j in range(n):
+                d = math.dist(spec[j], spec[(j + 1) % n])
+                if 0.0 < d < floor:
+                    raise chk.error(
+                        (*at, (j + 1) % n),
+                        f"lies {d:.3g} m from vertex {j}: vertices closer than "
+                        f"10⁻⁶·L = {floor:.3g} m ({world}) cannot be told apart; "
+                        "merge them",
+                    )
+    if doc.robot.radius > 0.0:
+        lengths.append((("robot", "radius"), doc.robot.radius))
+    if doc.controller.safety_margin is not None:
+        lengths.append((("controller", "safety_margin"), doc.controller.safety_margin))
+    for key, v in params.items():
+        if key in LENGTH_KEYS and isinstance(v, float):
+            lengths.append((("controller", key), v))
+        if key == "workspace_disk":
+            lengths.append((("controller", key, "radius"), float(v["radius"])))
+    if doc.sensing is not None:
+        for key in ("range", "noise_std"):
+            v = getattr(doc.sensing, key)
+            if v:
+                lengths.append((("sensing", key), v))
+    sim = doc.simulation if doc.simulation is not None else SimulationModel()
+    lengths.append((("simulation", "goal_tolerance"), sim.goal_tolerance))
+    lengths.append((("simulation", "stall_distance"), sim.stall_distance))
+    for loc, d in lengths:
+        if d < floor:
+            raise chk.error(
+                loc,
+                f"{d:.3g} m is below 10⁻⁶·L = {floor:.3g} m: every length must be at least "
+                f"10⁻⁶ of the world's extent ({world})",
+            )
+    s = params.get("s")
+    if s is not None and math.hypot(*s) < MIN_RELATIVE_LENGTH:
+        raise chk.error(
+            ("controller", "s"),
+            f"must be a direction of norm at least {MIN_RELATIVE_LENGTH:g}, got "
+            f"norm {math.hypot(*s):.3g}",
+        )
+    return extent
+
+
+def _work(
+    doc: ScenarioFile, params: Mapping[str, Any], extent: float, dim: int, chk: _Checker
+) -> None:
+    """The work a file asks for, bounded: steps, gains against dt, speeds, beams, the
+    unicycle's turn, the boundary samples of the chapter-4 admissibility check."""
+    sim = doc.simulation if doc.simulation is not None else SimulationModel()
+    steps = sim.t_max / sim.dt
+    if steps > MAX_STEPS:
+        raise chk.error(
+            ("simulation", "dt"),
+            f"t_max/dt = {sim.t_max:g}/{sim.dt:g} = {steps:.3g} integration steps, more than "
+            f"{MAX_STEPS:,} per run: raise dt to at least {sim.t_max / MAX_STEPS:.3g} or "
+            "lower t_max",
+        )
+    for key in sorted(RATE_KEYS & set(params)):
+        v = params[key]
+        if doc.controller.type == "navigation_function" and key == "kappa":
+            continue  # the exponent κ of (1.1), not a rate
+        if isinstance(v, float) and v * sim.dt > 1.0:
+            raise chk.error(
+                ("controller", key),
+                f"{key} = {v:g} /s with dt = {sim.dt:g} s: a gain's time constant 1/{key} "
+                f"must be at least one integration step (κ·dt ≤ 1): at most {1.0 / sim.dt:g}, "
+                "or lower simulation.dt",
+            )
+    if doc.controller.type == "navigation_function" and "kappa" in params:
+        kappa = float(params["kappa"])
+        # φ = ‖x‖²/(‖x‖^{2κ} + β)^{1/κ} (1.1): ‖x‖^{2κ} and β^κ must stay finite
+        reach = 2.0 * max(extent, 1.0)
+        digits = 2.0 * kappa * math.log10(reach)
+        if digits > 200.0:
+            raise chk.error(
+                ("controller", "kappa"),
+                f"κ = {kappa:g} makes ‖x‖^(2κ) of (1.1) reach 10^{digits:.0f} in this world "
+                f"(distances up to {reach:.4g} m); κ must keep it below 10^200: at most "
+                f"{100.0 / math.log10(reach):.4g}",
+            )
+    robot = doc.robot
+    speed = robot.max_speed
+    if speed is not None:
+        gain = robot.kappa_nu if robot.kappa_nu is not None else 1.0
+        if speed * gain * sim.dt > extent:
+            raise chk.error(
+                ("robot", "max_speed"),
+                f"{speed * gain:g} m/s crosses more than the world's extent L = {extent:.6g} m "
+                f"in one integration step dt = {sim.dt:g} s: at most {extent / sim.dt:.4g} m/s",
+            )
+    if robot.model == "unicycle":
+        for key in ("kappa_nu", "kappa_omega"):
+            v = getattr(robot, key)
+            if v is not None and v > MAX_UNICYCLE_GAIN:
+                raise chk.error(("robot", key), f"must be at most {MAX_UNICYCLE_GAIN:g}, got {v:g}")
+        omega = robot.max_turn_rate if robot.max_turn_rate is not None else _DEFAULT_TURN_RATE
+        k_omega = robot.kappa_omega if robot.kappa_omega is not None else 1.0
+        if k_omega * omega < MIN_TURN_RATE:
+            key = "max_turn_rate" if robot.max_turn_rate is not None else "kappa_omega"
+            raise chk.error(
+                ("robot", key),
+                f"κω·ωmax = {k_omega:g} × {omega:g} = {k_omega * omega:.3g} rad/s: the robot "
+                f"must turn at least {MIN_TURN_RATE:g} rad/s (a half turn in "
+                f"{math.pi / MIN_TURN_RATE:.0f} s) for the landing analysis of the band",
+            )
+    _beams(doc, dim, chk)
+    if doc.controller.type == "hybrid_nonconvex_2d" and "alpha" in params:
+        _boundary_samples(doc, float(params["alpha"]), chk)
+
+
+_DEFAULT_TURN_RATE = 2.84
+"""ωmax of a unicycle without ``max_turn_rate`` (the Turtlebot3 Burger's, UnicycleParams)."""
+
+
+def _beam_counts(sensing: SensingModel, dim: int) -> tuple[float, float, float]:
+    """(beams per scan, azimuth spacing, elevation spacing in degrees) of a LiDAR."""
+    az = sensing.resolution_deg or (_DEFAULT_RES_2D if dim == 2 else _DEFAULT_RES_3D)
+    n = 360.0 / az
+    if dim == 2:
+        return n, az, 0.0
+    el = sensing.elevation_resolution_deg or _DEFAULT_RES_3D
+    return n * (180.0 / el + 1.0), az, el
+
+
+_DEFAULT_RES_2D = 1.0
+_DEFAULT_RES_3D = 2.0
+
+
+def _beams(doc: ScenarioFile, dim: int, chk: _Checker) -> None:
+    """At most :data:`MAX_BEAMS` beams per scan, at least 2 per axis."""
+    s = doc.sensing
+    if s is None or s.type != "lidar":
+        return
+    n, az, el = _beam_counts(s, dim)
+    if az > 180.0:
+        raise chk.error(
+            ("sensing", "resolution_deg"),
+            f"{az:g}° gives fewer than 2 beams per turn; it must be at most 180° "
+            "(and fine enough for the robot: see sensing.range)",
+        )
+    if el > 90.0:
+        raise chk.error(
+            ("sensing", "elevation_resolution_deg"),
+            f"{el:g}° gives fewer than 3 elevations from −90° to 90°; at most 90°",
+        )
+    if n > MAX_BEAMS:
+        if dim == 3 and s.elevation_resolution_deg is not None and el < az:
+            key = "elevation_resolution_deg"
+        else:
+            key = "resolution_deg"
+        raise chk.error(
+            ("sensing", key),
+            f"{n:.4g} beams per scan, more than {MAX_BEAMS:,}: coarsen the resolution "
+            f"(2D: at least {360.0 / MAX_BEAMS:g}°)",
+        )
+    sim = doc.simulation if doc.simulation is not None else SimulationModel()
+    rate = sim.control_rate
+    scans = sim.t_max * rate if rate is not None else sim.t_max / sim.dt
+    if n * scans > MAX_RAYS:
+        how = (
+            f"t_max × control_rate = {sim.t_max:g} s × {rate:g} Hz"
+            if rate is not None
+            else f"t_max/dt = {sim.t_max:g}/{sim.dt:g} (no control_rate: every step scans)"
+        )
+        raise chk.error(
+            ("sensing", "resolution_deg"),
+            f"{n:.4g} beams per scan and {scans:.4g} scans per run ({how}) cast {n * scans:.3g} "
+            f"rays, more than {MAX_RAYS:.0e}: coarsen the resolution, set or lower "
+            "simulation.control_rate, or lower t_max",
+        )
+    if s.smoothing_beams is not None and s.smoothing_beams > n:
+        raise chk.error(
+            ("sensing", "smoothing_beams"),
+            f"averages {s.smoothing_beams} beams, more than the {n:.0f} of a scan",
+        )
+
+
+def beam_gap_check(sensing: SensingSpec, dim: int, ra: float) -> str | None:
+    """The rule between the beam spacing, the range and the robot: adjacent beams are at
+    most ra = r + rs apart at the sensing range, 2·Rs·sin(Δθ/2) ≤ ra, so no obstacle
+    wider than the robot's dilated disk B(x, ra) lies between two beams unseen.  Returns
+    the reason it fails (None: it holds)."""
+    if sensing.type != "lidar" or sensing.range is None:
+        return None
+    worst = max(
+        sensing.resolution_deg or (_DEFAULT_RES_2D if dim == 2 else _DEFAULT_RES_3D),
+        (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) if dim == 3 else 0.0,
+    )
+    gap = 2.0 * sensing.range * math.sin(math.radians(worst) / 2.0)
+    if gap <= ra:
+        return None
+    best = math.degrees(2.0 * math.asin(min(1.0, ra / (2.0 * sensing.range))))
+    longest = ra / (2.0 * math.sin(math.radians(worst) / 2.0))
+    return (
+        f"adjacent beams {worst:g}° apart are {gap:.4g} m apart at the range Rs = "
+        f"{sensing.range:g} m, more than ra = r + rs = {ra:.4g} m (an obstacle narrower "
+        f"than that could lie between two beams unseen): a resolution of at most "
+        f"{best:.4g}° or a range of at most {longest:.4g} m"
+    )
+
+
+def _perimeter(kind: str, spec: Any) -> float:
+    """The length of a 2D shape's boundary (Ramanujan's bound for an ellipse)."""
+    if kind == "polygon":
+        n = len(spec)
+        return sum(math.dist(spec[j], spec[(j + 1) % n]) for j in range(n))
+    if kind == "box":
+        return 2.0 * sum(hi - lo for lo, hi in zip(spec.min, spec.max, strict=False))
+    if kind == "disk":
+        return 2.0 * math.pi * spec.radius
+    if kind == "ellipse":
+        a, b = [*spec.semi_axes, 0.0, 0.0][:2]
+        return math.pi * (3.0 * (a + b) - math.sqrt(max(0.0, (3.0 * a + b) * (a + 3.0 * b))))
+    return 0.0
+
+
+def _boundary_samples(doc: ScenarioFile, alpha: float, chk: _Checker) -> None:
+    """Chapter 4: the admissibility of α samples ∂O^M every α/8 (Assumption 4.2); the
+    boundaries of the file (obstacles and workspace, an upper bound of the reshaped
+    ones) must need at most :data:`MAX_BOUNDARY_SAMPLES` samples."""
+    shapes = [item.choice() for item in doc.obstacles or []]
+    if doc.workspace is not None:
+        shapes.append(doc.workspace.choice())
+    length = sum(_perimeter(kind, spec) for kind, spec in shapes)
+    n = 8.0 * length / alpha
+    if n > MAX_BOUNDARY_SAMPLES:
+        raise chk.error(
+            ("controller", "alpha"),
+            f"the boundaries of the obstacles and the workspace are {length:.4g} m long; the "
+            f"admissibility check samples them every α/8 = {alpha / 8:.3g} m: {n:.3g} "
+            f"samples, more than the {MAX_BOUNDARY_SAMPLES:,} this version checks (the "
+            f"world is too large or too detailed for α = {alpha:g}: at most "
+            f"{MAX_BOUNDARY_SAMPLES * alpha / 8:.4g} m of boundary, or α at least "
+            f"{8.0 * length / MAX_BOUNDARY_SAMPLES:.3g})",
+        )
+
+
+def _check_polygon(
+    vertices: Sequence[Sequence[float]], loc: tuple[str | int, ...], chk: _Checker
+) -> None:
+    """A polygon's vertices: at least 3 distinct, not all on one line, a simple boundary
+    (no edge crossing or touching another).  Refused in our words with the vertices'
+    indices in the file's list."""
+    import numpy as np
+    import shapely
+
+    v = np.array(vertices, dtype=np.float64)
+    keep = np.any(v != np.roll(v, 1, axis=0), axis=1)
+    if not np.any(keep):
+        keep[0] = True
+    distinct = v[keep]
+    if len(distinct) < 3:
+        raise chk.error(loc, f"a polygon needs at least 3 distinct vertices, got {len(distinct)}")
+    d = distinct - distinct[0]
+    far = int(np.argmax(np.hypot(d[:, 0], d[:, 1])))
+    span = float(np.hypot(*d[far]))
+    cross = d[:, 0] * d[far, 1] - d[:, 1] * d[far, 0]
+    if span == 0.0 or float(np.max(np.abs(cross))) <= 1e-12 * span * span:
+        raise chk.error(
+            loc,
+            f"collinear/degenerate polygon: its {len(distinct)} vertices lie on one line, "
+            "so it has no area; give at least 3 vertices not on one line",
+        )
+    ring = shapely.Polygon(distinct)
+    if ring.is_valid and ring.exterior.is_simple:
+        return
+    raise chk.error(loc, _crossing_rule(v))
+
+
+def _crossing_rule(v: Any) -> str:
+    """Where a polygon's boundary crosses or touches itself, in words: the first pair of
+    non-adjacent edges that meet (edge k runs from vertex k to vertex k + 1)."""
+    import numpy as np
+
+    n = len(v)
+    nxt = np.roll(v, -1, axis=0)
+    edges = np.flatnonzero(np.any(v != nxt, axis=1))
+    m = len(edges)
+    p, r = v[edges], nxt[edges] - v[edges]
+    for x in range(m - 2):
+        ys = np.arange(x + 2, m - 1 if x == 0 else m)  # not adjacent round the ring
+        if len(ys) == 0:
+            continue
+        q, s = p[ys], r[ys]
+        qp = q - p[x]
+        den = r[x, 0] * s[:, 1] - r[x, 1] * s[:, 0]
+        cross_qp = qp[:, 0] * r[x, 1] - qp[:, 1] * r[x, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / den
+            u = cross_qp / den
+            rr = float(r[x] @ r[x])
+            t0, t1 = (qp @ r[x]) / rr, ((qp + s) @ r[x]) / rr
+        crossing = (den != 0.0) & (t >= 0.0) & (t <= 1.0) & (u >= 0.0) & (u <= 1.0)
+        overlap = (den == 0.0) & (cross_qp == 0.0) & (np.maximum(t0, t1) >= 0.0)
+        overlap &= np.minimum(t0, t1) <= 1.0
+        hit = np.flatnonzero(crossing | overlap)
+        if len(hit):
+            i, k = int(edges[x]), int(edges[ys[hit[0]]])
+            return (
+                f"the boundary crosses or touches itself: edge {i} (vertex {i} to vertex "
+                f"{(i + 1) % n}) meets edge {k} (vertex {k} to vertex {(k + 1) % n}); a "
+                "polygon must be simple: list its vertices in order round its boundary, "
+                "with no edge meeting another"
+            )
+    return (
+        "the boundary crosses or touches itself (a polygon must be simple: list its "
+        "vertices in order round its boundary, with no edge meeting another)"
     )
 
 
@@ -959,6 +1750,7 @@ def _build_shape(kind: str, spec: Any, loc: tuple[str | int, ...], chk: _Checker
 
     try:
         if kind == "polygon":
+            _check_polygon(spec, loc, chk)
             return geometry.Polygon(tuple(tuple(p) for p in spec))
         if kind == "disk":
             return geometry.Disk(tuple(spec.center), spec.radius)
@@ -1140,6 +1932,8 @@ def _scenario(
     starts = _robot(doc, chk)
     sensing = _sensing(doc, chk)
     simulation = _simulation(doc, chk)
+    extent = _magnitudes(doc, controller_params, chk)
+    _work(doc, controller_params, extent, dim, chk)
     # -- 3D lidar (chapter 5, §5.6; perception/scan3d.py) --------------------------------
     # resolution_deg is the azimuth spacing, elevation_resolution_deg the ring spacing
     # (both 2° by default, set in runner.perception_for); Rs > ra + γ is checked with the
@@ -1182,6 +1976,14 @@ def _scenario(
         max_speed,
         unicycle,
     )
+    gap = beam_gap_check(sensing, dim, radius + rs)
+    if gap is not None:
+        key = "resolution_deg"
+        if dim == 3 and (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) > (
+            sensing.resolution_deg or _DEFAULT_RES_3D
+        ):
+            key = "elevation_resolution_deg"
+        raise chk.error(("sensing", key), gap)
     return Scenario(
         name=doc.name if doc.name is not None else stem,
         dimension=dim,

@@ -11,7 +11,7 @@ import pytest
 from hybridnav.campaign.executors import DaskExecutor, dask_available
 from hybridnav.campaign.runner import run_campaign
 from hybridnav.campaign.spec import load_campaign
-from hybridnav.campaign.store import COLUMNS, read_rows
+from hybridnav.campaign.store import COLUMNS, TIMING_COLUMNS, read_rows
 
 pytestmark = pytest.mark.skipif(
     not dask_available(),
@@ -39,7 +39,7 @@ def test_local_cluster_gives_the_rows_of_the_local_pool(
     assert "error" not in set(b["status"]) and "reached" in set(b["status"])
     assert np.all(np.asarray(b["steps"]) > 0)
     for name, tp in COLUMNS:
-        if name == "wall_time_s":
+        if name in TIMING_COLUMNS:
             continue
         if tp is float:
             np.testing.assert_array_equal(a[name], b[name], err_msg=name)

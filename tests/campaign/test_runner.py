@@ -21,6 +21,7 @@ from hybridnav.campaign.runner import (
 from hybridnav.campaign.spec import Campaign, load_campaign
 from hybridnav.campaign.store import (
     COLUMNS,
+    TIMING_COLUMNS,
     RunStore,
     Table,
     n_rows,
@@ -47,7 +48,7 @@ def same_rows(a: Table, b: Table) -> None:
     """Equal tables, wall time aside (NaN equal to NaN)."""
     assert keys_of(a) == keys_of(b)
     for name, tp in COLUMNS:
-        if name == "wall_time_s":
+        if name in TIMING_COLUMNS:
             continue
         if tp is float:
             np.testing.assert_array_equal(a[name], b[name], err_msg=name)

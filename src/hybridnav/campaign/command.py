@@ -2,7 +2,8 @@
 
 Exit statuses, as for ``hybridnav run``: 0 the campaign is complete and as expected;
 1 it is complete but some run ended in ``error`` or a controller marked
-``expect_reached`` did not reach the target without collision from every start; 2 the
+``expect_reached`` did not reach the target without collision from every start, or one
+marked ``expect_verdicts`` broke a verdict on some run; 2 the
 spec or the call was invalid (raised as :class:`~hybridnav.errors.HybridnavError`).
 A baseline that stalls is a result, not a failure.
 """
@@ -130,5 +131,5 @@ def campaign_command(
     if errors:
         say(f"{campaign.name}: {errors} run(s) ended in error (see the message column)")
     if unmet:
-        say(f"{campaign.name}: expect_reached not met by {', '.join(unmet)}")
+        say(f"{campaign.name}: expectations not met by {', '.join(dict.fromkeys(unmet))}")
     return 1 if errors or unmet else 0

@@ -92,6 +92,44 @@ class Sphere3DParams(_SizedParams):
     """W = B_extent(0) (a sphere world, §5.5); false: unbounded R³."""
 
 
+class Nonconvex2DParams(KindParams):
+    """``kind: nonconvex_2d`` —
+    :func:`~hybridnav.campaign.worlds_nonconvex.random_nonconvex_world_2d`: L, U, C,
+    star and notched obstacles, admissible for (α, ra) by construction (Assumptions
+    4.1–4.2, Lemma 4.3, checked for every obstacle placed).  Give the α and ra = r + rs
+    of the chapter-4 controller that runs on them."""
+
+    alpha: Positive
+    ra: Positive
+    n_obstacles: Count = 8
+    extent: Positive = 10.0
+    size: Annotated[list[Positive], Field(min_length=2, max_length=2)] = [1.0, 2.2]
+    shapes: Annotated[list[Literal["L", "U", "C", "star", "notched"]], Field(min_length=1)] = [
+        "L",
+        "U",
+        "C",
+        "star",
+        "notched",
+    ]
+    fuse_prob: Annotated[float, Field(ge=0.0, le=1.0)] = 0.35
+    bounded: bool = False
+    wall_fuse_prob: Annotated[float, Field(ge=0.0, le=1.0)] = 0.25
+    target_clearance: Positive | None = None
+    max_tries: Annotated[int, Field(ge=1, le=100_000)] = 300
+
+    @model_validator(mode="after")
+    def _rules(self) -> Nonconvex2DParams:
+        if not self.ra < self.alpha:
+            raise ValueError(f"ra: must be smaller than alpha = {self.alpha} (Lemma 4.3: α > ra)")
+        if self.size[0] > self.size[1]:
+            raise ValueError(f"size: [R_min, R_max] needs R_min ≤ R_max, got {self.size}")
+        if self.size[1] >= self.extent:
+            raise ValueError(
+                f"size: R_max = {self.size[1]} must be smaller than extent = {self.extent}"
+            )
+        return self
+
+
 @dataclass(frozen=True)
 class WorldKind:
     """One ``worlds[].kind``: its params schema, its generator, its start region."""
@@ -152,6 +190,25 @@ def _sphere_3d(rng: np.random.Generator, p: Sphere3DParams) -> World:
     )
 
 
+def _nonconvex_2d(rng: np.random.Generator, p: Nonconvex2DParams) -> World:
+    from hybridnav.campaign.worlds_nonconvex import random_nonconvex_world_2d
+
+    return random_nonconvex_world_2d(
+        rng,
+        p.alpha,
+        p.ra,
+        n_obstacles=p.n_obstacles,
+        extent=p.extent,
+        size=(p.size[0], p.size[1]),
+        shapes=tuple(p.shapes),
+        fuse_prob=p.fuse_prob,
+        bounded=p.bounded,
+        wall_fuse_prob=p.wall_fuse_prob,
+        target_clearance=p.target_clearance,
+        max_tries=p.max_tries,
+    )
+
+
 def _extent(p: Any) -> float:
     return float(p.extent)
 
@@ -174,6 +231,14 @@ _KINDS: dict[str, WorldKind] = {
             _convex_3d,
             _extent,
             "convex obstacles in [−extent, extent]³, Assumption 5.1 by construction",
+        ),
+        WorldKind(
+            "nonconvex_2d",
+            2,
+            Nonconvex2DParams,
+            _nonconvex_2d,
+            _extent,
+            "non-convex obstacles in [−extent, extent]², admissible for (alpha, ra)",
         ),
         WorldKind(
             "sphere_3d",
@@ -210,6 +275,18 @@ def world_kind_names() -> tuple[str, ...]:
     return tuple(sorted(_KINDS))
 
 
+def path_distance(world: World, p: np.ndarray) -> float:
+    """min_i d(Ls(p, 0), O_i): how close the straight path from p to the target (the
+    origin) passes to the obstacles (O_0 not counted); inf without obstacles."""
+    scene = world.scene
+    c = [float(v) for v in p]
+    zero = [0.0] * len(c)
+    return min(
+        (float(scene.segment_distance(i, *c, *zero)) for i in range(scene.n_obstacles)),
+        default=math.inf,
+    )
+
+
 def sample_starts(
     rng: np.random.Generator,
     world: World,
@@ -218,10 +295,13 @@ def sample_starts(
     clearance: float,
     min_distance: float,
     max_tries: int = 200_000,
+    blocked_within: float | None = None,
 ) -> np.ndarray:
     """n starts drawn uniformly from [−extent, extent]^d, one at a time, keeping those at
     least ``clearance`` from every obstacle and from ∂W, and at least ``min_distance``
-    from the target (the origin).
+    from the target (the origin); with ``blocked_within``, only those whose straight
+    path to the target passes within that distance of an obstacle
+    (:func:`path_distance`).
 
     Points are accepted in draw order, so the first k starts of n are the k starts of
     a call with n = k: a campaign can grow ``per_world`` and keep its earlier rows.
@@ -237,9 +317,12 @@ def sample_starts(
         p = rng.uniform(-extent, extent, d)
         if math.sqrt(float(p @ p)) < min_distance:
             continue
-        if scene.clearance(*(float(v) for v in p)) >= clearance:
-            out[found] = p
-            found += 1
+        if scene.clearance(*(float(v) for v in p)) < clearance:
+            continue
+        if blocked_within is not None and path_distance(world, p) > blocked_within:
+            continue
+        out[found] = p
+        found += 1
     if found < n:
         raise RuntimeError(
             f"found only {found} of {n} starts with clearance ≥ {clearance:g} in {max_tries} draws"
@@ -248,7 +331,12 @@ def sample_starts(
 
 
 def grid_starts(
-    world: World, n: int, extent: float, clearance: float, min_distance: float
+    world: World,
+    n: int,
+    extent: float,
+    clearance: float,
+    min_distance: float,
+    blocked_within: float | None = None,
 ) -> np.ndarray:
     """The points of the n × n grid (n per axis in 3D: n³) over [−extent, extent]^d with
     at least ``clearance`` from every obstacle and ∂W and ``min_distance`` from the target
@@ -262,5 +350,6 @@ def grid_starts(
         for i, p in enumerate(mesh)
         if math.sqrt(float(p @ p)) >= min_distance
         and scene.clearance(*(float(v) for v in p)) >= clearance
+        and (blocked_within is None or path_distance(world, p) <= blocked_within)
     ]
     return np.asarray(mesh[keep], dtype=float).reshape(len(keep), d)

@@ -18,7 +18,7 @@ import time
 import traceback
 from collections import OrderedDict
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -85,7 +85,7 @@ def world_and_starts(group: WorldGroup, j: int) -> tuple[World, np.ndarray]:
     world = world_kind(group.kind).generate(np.random.default_rng(seed), group.params)
     s = group.starts
     if s.grid is not None:
-        starts = grid_starts(world, s.grid, s.extent, s.clearance, s.min_distance)
+        starts = grid_starts(world, s.grid, s.extent, s.clearance, s.min_distance, s.blocked_within)
     else:
         assert s.per_world is not None
         starts = sample_starts(
@@ -95,6 +95,7 @@ def world_and_starts(group: WorldGroup, j: int) -> tuple[World, np.ndarray]:
             s.extent,
             s.clearance,
             s.min_distance,
+            blocked_within=s.blocked_within,
         )
     _WORLDS[key] = (world, starts)
     while len(_WORLDS) > _CACHE_SIZE:
@@ -140,21 +141,60 @@ def _error_text(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}{where}"
 
 
-def run_one(campaign: Campaign, task: RunTask) -> dict[str, Any]:
-    """The row of one run.
-
-    A start the controller refuses (its ``params_for_start`` raises
-    :class:`~hybridnav.errors.ParameterError`) gives status ``rejected``; an exception
-    while simulating gives status ``error``; the message says why.  Metrics of runs
-    that did not simulate are NaN.
-    """
-    from hybridnav.control.registry import family
-    from hybridnav.runner import run_family_start
+def _no_start_row(campaign: Campaign, task: RunTask, why: str) -> dict[str, Any]:
+    """The ``error`` row of a run whose world has too few starts under the group's rules."""
+    from hybridnav.campaign.store import COLUMNS
+    from hybridnav.campaign.verdicts import VERDICT_NAMES
 
     g = campaign.groups[task.group]
     c = campaign.controllers[task.controller]
-    world, starts = world_and_starts(g, task.world)
+    row: dict[str, Any] = {
+        name: (math.nan if tp is float else 0 if tp is int else False if tp is bool else "")
+        for name, tp in COLUMNS
+    }
+    row.update(dict.fromkeys(VERDICT_NAMES))
+    row.update(
+        world_group=g.name,
+        world_kind=g.kind,
+        world_index=task.world,
+        world_seed=g.world_seed(task.world),
+        start_index=task.start,
+        controller=c.name,
+        controller_type=c.type,
+        status="error",
+        message=f"no start: {why}",
+    )
+    return row
+
+
+def run_one(campaign: Campaign, task: RunTask) -> dict[str, Any]:
+    """The row of one run.
+
+    The run is the scenario of its start (:func:`~hybridnav.campaign.scenarios.run_scenario_of`)
+    run as ``hybridnav run`` runs it.  A start the loader's rules refuse
+    (:func:`~hybridnav.campaign.scenarios.loader_check`: the controller's parameters for
+    the start, the sampled-data, noise, sensing-radius and unicycle rules) gives status
+    ``rejected``; an exception while simulating gives status ``error``; the message says
+    why.  Metrics of runs that did not simulate are NaN, their verdicts null.
+    """
+    from hybridnav.campaign.scenarios import (
+        loader_check,
+        run_as_scenario,
+        run_scenario_of,
+        start_heading_deg,
+    )
+    from hybridnav.campaign.verdicts import VERDICT_NAMES, RunFacts, verdicts
+    from hybridnav.errors import ScenarioError
+
+    g = campaign.groups[task.group]
+    c = campaign.controllers[task.controller]
+    try:
+        world, starts = world_and_starts(g, task.world)
+    except RuntimeError as e:  # the start rules found too few starts in this world
+        return _no_start_row(campaign, task, str(e))
     x0 = starts[task.start]
+    heading = start_heading_deg(campaign, g, task.world, task.start)
+    scenario = run_scenario_of(campaign, g, c, world, x0, task.world, task.start)
     row: dict[str, Any] = {
         "world_group": g.name,
         "world_kind": g.kind,
@@ -179,29 +219,38 @@ def run_one(campaign: Campaign, task: RunTask) -> dict[str, Any]:
         "steps": 0,
         "wall_time_s": math.nan,
         "message": "",
+        "cpu_time_s": math.nan,
+        "run_seed": int(scenario.sensing.seed),
+        "start_heading_deg": heading if heading is not None else math.nan,
+        **dict.fromkeys(VERDICT_NAMES),
     }
     wall0 = time.perf_counter()
-    fam = family(c.type)
+    cpu0 = time.process_time()
+
+    def spent() -> dict[str, float]:
+        return {
+            "wall_time_s": time.perf_counter() - wall0,
+            "cpu_time_s": time.process_time() - cpu0,
+        }
+
     try:
-        params = fam.params_for_start(
-            world, campaign.radius, c.safety_margin, fam.overrides_for(c.params, "map"), x0
-        )
-    except ParameterError as e:
-        row.update(status="rejected", message=str(e), wall_time_s=time.perf_counter() - wall0)
+        rs = loader_check(scenario)
+    except (ScenarioError, ParameterError) as e:
+        row.update(status="rejected", message=str(e), **spent())
         return row
     try:
-        res = run_family_start(
-            fam,
-            world,
-            params,
-            x0,
-            t_max=campaign.t_max,
-            dt=campaign.dt,
-            goal_tolerance=campaign.goal_tolerance,
-            max_speed=campaign.max_speed,
+        # as the loader does: the scenario's rs is the one its rules derived
+        res = run_as_scenario(replace(scenario, safety_margin=rs))
+        facts = RunFacts(
+            status=res.status,
+            controller_type=c.type,
+            sensing=campaign.sensing.type,
+            sampled=campaign.control_rate is not None,
+            model=campaign.model,
         )
+        verdict = verdicts(res.arc, res.params, world, facts)
     except Exception as e:  # one run's failure is a row, not the end of the campaign
-        row.update(status="error", message=_error_text(e), wall_time_s=time.perf_counter() - wall0)
+        row.update(status="error", message=_error_text(e), **spent())
         return row
     row.update(
         status=res.status,
@@ -213,7 +262,8 @@ def run_one(campaign: Campaign, task: RunTask) -> dict[str, Any]:
         path_length=float(res.path_length),
         jumps=int(res.jumps),
         steps=int(res.steps),
-        wall_time_s=time.perf_counter() - wall0,
+        **spent(),
+        **verdict,
     )
     return row
 
@@ -313,9 +363,12 @@ def write_report(
     """The summary of the campaign's rows in ``out_dir``, written as summary.md and
     summary.json, and (``plots``) its figures; returns the summary and the files."""
     from hybridnav.campaign.summary import summarize, write_summary
+    from hybridnav.campaign.violations import write_violations
 
     t = campaign_rows(campaign, out_dir)
     summary = summarize(t, campaign)
+    violation_files = write_violations(campaign, t, Path(out_dir))
+    summary["violation_files"] = [str(p.relative_to(Path(out_dir))) for p in violation_files]
     written = write_summary(summary, Path(out_dir))
     if plots:
         from hybridnav.campaign.plots import write_plots

@@ -29,6 +29,7 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -76,18 +77,56 @@ class _Model(BaseModel):
 
 
 class RobotModel(_Model):
-    """``robot``: the body radius r every run uses, and an optional speed bound."""
+    """``robot``: the body radius r every run uses, an optional speed bound, and the
+    kinematic model (as in a scenario file; a unicycle's heading per start)."""
 
     radius: NonNegative
     max_speed: Positive | None = None
+    model: Literal["single_integrator", "unicycle"] = "single_integrator"
+    heading_deg: Annotated[float, Field(allow_inf_nan=False)] | Literal["random"] | None = None
+    """unicycle only: θ(0) in degrees for every start, or ``random`` (the default): drawn
+    per start, uniform in [−180, 180), from ``default_rng([seed + j, 2, k])``."""
+    max_turn_rate: Positive | None = None
+    kappa_nu: Positive | None = None
+    kappa_omega: Positive | None = None
+    n: Annotated[int, Field(ge=1)] | None = None
+
+
+UNICYCLE_ROBOT_KEYS = ("heading_deg", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
+"""The robot keys that apply to ``model: unicycle`` only."""
+
+
+MAX_BEAMS = 36_000
+"""The most beams a 2D scan (or azimuths of a 3D scan) may have: resolution ≥ 0.01°."""
+
+
+class SensingModel(_Model):
+    """``sensing``: how every run of the campaign perceives the world (as in a scenario
+    file, plus ``dropout``); ``seed`` is the campaign's noise seed, from which each run's
+    own seed is derived (:func:`run_seed`)."""
+
+    type: Literal["map", "lidar"] = "map"
+    range: Positive | None = None
+    resolution_deg: Annotated[float, Field(ge=360.0 / MAX_BEAMS, le=180.0)] | None = None
+    elevation_resolution_deg: Annotated[float, Field(ge=0.1, le=90.0)] | None = None
+    noise_std: NonNegative = 0.0
+    dropout: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
+    """The fraction of beams dropped (NaN), each independently (Lidar2D/Lidar3D.dropout)."""
+    smoothing_beams: Annotated[int, Field(ge=1)] | None = None
+    seed: Annotated[int, Field(ge=0)] = 0
 
 
 class SimulationModel(_Model):
-    """``simulation``: horizon, step and goal tolerance of every run."""
+    """``simulation``: horizon, step, time model, goal tolerance and stall test of every
+    run (the keys of a scenario file's ``simulation``)."""
 
     t_max: Positive = 200.0
     dt: Positive = 0.01
     goal_tolerance: Positive = 0.05
+    control_rate: Positive | None = None
+    """Hz: the sampled-data time model (sensor and control at this rate); None: continuous."""
+    stall_window: Positive | None = 10.0
+    stall_distance: Positive = 0.01
 
 
 class StartsModel(_Model):
@@ -101,6 +140,9 @@ class StartsModel(_Model):
     """Least distance from a start to the target."""
     extent: Positive | None = None
     """Half-width of the cube starts are drawn from (default: the kind's extent)."""
+    blocked_within: NonNegative | None = None
+    """Keep only starts whose straight path to the target passes within this distance of
+    an obstacle (so a run has to avoid it); None: any start."""
 
 
 class WorldGroupModel(_Model):
@@ -124,6 +166,7 @@ class ControllerModel(_Model):
     params: dict[str, Any] = Field(default_factory=dict)
     worlds: Annotated[list[str], Field(min_length=1)] | None = None
     expect_reached: bool = False
+    expect_verdicts: bool = False
 
 
 class CampaignFile(_Model):
@@ -132,12 +175,23 @@ class CampaignFile(_Model):
     name: Name | None = None
     description: str | None = None
     robot: RobotModel
+    sensing: SensingModel = Field(default_factory=SensingModel)
     simulation: SimulationModel = Field(default_factory=SimulationModel)
     worlds: Annotated[list[WorldGroupModel], Field(min_length=1)]
     controllers: Annotated[list[ControllerModel], Field(min_length=1)]
 
 
 TOP_LEVEL_KEYS = tuple(CampaignFile.model_fields)
+
+_ADDED_DEFAULTS: dict[str, Any] = {"sensing": SensingModel().model_dump()}
+_ADDED_SIMULATION_DEFAULTS: dict[str, Any] = {
+    k: v
+    for k, v in SimulationModel().model_dump().items()
+    if k in ("control_rate", "stall_window", "stall_distance")
+}
+_ADDED_ROBOT_DEFAULTS: dict[str, Any] = {"model": "single_integrator"} | {
+    k: None for k in UNICYCLE_ROBOT_KEYS
+}
 
 # --------------------------------------------------------------------------------------
 # The checked result.
@@ -154,6 +208,8 @@ class StartsRule:
     """Least distance to obstacles and ∂W, robot radius included (radius + the file's)."""
     min_distance: float
     extent: float
+    blocked_within: float | None = None
+    """Only starts x with min_i d(Ls(x, 0), O_i) ≤ this (None: any)."""
 
 
 @dataclass(frozen=True)
@@ -186,6 +242,37 @@ class ControllerEntry:
     worlds: tuple[str, ...]
     """The groups it runs on."""
     expect_reached: bool
+    expect_verdicts: bool = False
+    """The campaign exits with status 1 unless every verdict of every run of this
+    controller holds (a run it rejects does not count)."""
+
+
+@dataclass(frozen=True)
+class CampaignSensing:
+    """``sensing`` checked: the perception of every run.  A run's own noise seed is
+    :func:`run_seed` of ``seed`` and its key."""
+
+    type: str = "map"
+    range: float | None = None
+    resolution_deg: float | None = None
+    elevation_resolution_deg: float | None = None
+    noise_std: float = 0.0
+    dropout: float = 0.0
+    smoothing_beams: int | None = None
+    seed: int = 0
+
+
+def run_seed(sensing_seed: int, world_seed: int, start_index: int) -> int:
+    """The noise seed of one run: a 32-bit number drawn by ``numpy.random.SeedSequence``
+    from (the campaign's ``sensing.seed``, the world's seed, the start's index).
+
+    It depends on the run's world and start only, not on its place in the plan, so a
+    grown or reordered campaign keeps it; the controllers run on one world and start
+    see the same noise.  The run's scenario file (``violations/*.yaml``) carries it as
+    its ``sensing.seed``: its one start draws the same scans.
+    """
+    seq = np.random.SeedSequence([int(sensing_seed), int(world_seed), int(start_index)])
+    return int(seq.generate_state(1, dtype=np.uint32)[0])
 
 
 @dataclass(frozen=True)
@@ -204,6 +291,16 @@ class Campaign:
     normalized: Mapping[str, Any] = field(hash=False, repr=False)
     """The file with every default filled in (JSON-ready)."""
     source: Path | None = None
+    sensing: CampaignSensing = field(default_factory=CampaignSensing)
+    control_rate: float | None = None
+    """Hz of the sampled-data time model; None: the continuous model."""
+    stall_window: float | None = 10.0
+    stall_distance: float = 0.01
+    model: str = "single_integrator"
+    heading_deg: float | str | None = None
+    """model: unicycle: θ(0) in degrees, or ``"random"`` (per start); None otherwise."""
+    unicycle: Any = None
+    """model: unicycle: the :class:`~hybridnav.control.unicycle.UnicycleParams`."""
 
     def group(self, name: str) -> WorldGroup:
         for g in self.groups:
@@ -215,18 +312,36 @@ class Campaign:
     def fingerprint(self) -> str:
         """A hash of what decides the rows' values.
 
-        Leaves out ``name``, ``description``, ``worlds[].count``, ``starts.per_world``
-        and ``expect_reached``: growing a campaign keeps its earlier rows (world j's
-        seed and the first k starts of a world do not depend on the counts).
+        Leaves out ``name``, ``description``, ``worlds[].count``, ``starts.per_world``,
+        ``expect_reached`` and ``expect_verdicts``: growing a campaign keeps its earlier
+        rows (world j's seed and the first k starts of a world do not depend on the
+        counts).  The keys added after the first campaigns (``sensing``, the unicycle's
+        robot keys, ``control_rate`` and the stall keys) count only when they differ
+        from their defaults, so the campaigns written before them keep their
+        fingerprint.
         """
         spec = json.loads(json.dumps(self.normalized))
+        # keys added after the first campaigns ran: at their defaults they are left out,
+        # so the rows of a campaign written before them keep their fingerprint
+        for key, default in _ADDED_DEFAULTS.items():
+            if spec.get(key) == default:
+                spec.pop(key)
+        for key, default in _ADDED_SIMULATION_DEFAULTS.items():
+            if spec["simulation"].get(key) == default:
+                spec["simulation"].pop(key)
+        for key, default in _ADDED_ROBOT_DEFAULTS.items():
+            if spec["robot"].get(key) == default:
+                spec["robot"].pop(key)
         spec.pop("name", None)
         spec.pop("description", None)
         for g in spec["worlds"]:
             g.pop("count", None)
             g["starts"].pop("per_world", None)
+            if g["starts"].get("blocked_within") is None:  # added later: default left out
+                g["starts"].pop("blocked_within", None)
         for c in spec["controllers"]:
             c.pop("expect_reached", None)
+            c.pop("expect_verdicts", None)
         blob = json.dumps(spec, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -312,6 +427,7 @@ def _groups(doc: CampaignFile, radius: float, chk: _Checker) -> tuple[WorldGroup
                     clearance=radius + s.clearance,
                     min_distance=s.min_distance,
                     extent=s.extent if s.extent is not None else kind.extent(params),
+                    blocked_within=s.blocked_within,
                 ),
             )
         )
@@ -386,9 +502,142 @@ def _controllers(
                 params=FrozenMapping({k: _plain(v) for k, v in c.params.items()}),
                 worlds=worlds,
                 expect_reached=c.expect_reached,
+                expect_verdicts=c.expect_verdicts,
             )
         )
     return tuple(out)
+
+
+def _sensing(
+    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: _Checker
+) -> CampaignSensing:
+    """``sensing`` against the rules of a scenario file's (a LiDAR needs its range; the
+    LiDAR keys apply to a LiDAR only; smoothing is 2D only, elevation 3D only)."""
+    s = doc.sensing
+    if s.type == "lidar":
+        if s.range is None:
+            raise chk.error(
+                ("sensing", "range"), "required when sensing.type is lidar (the sensing radius Rs)"
+            )
+        if s.smoothing_beams is not None and s.smoothing_beams % 2 == 0:
+            raise chk.error(
+                ("sensing", "smoothing_beams"),
+                f"must be an odd number of beams (centred on each beam), got {s.smoothing_beams}",
+            )
+        dims = {c.dimension for c in controllers}
+        if s.smoothing_beams is not None and 3 in dims:
+            raise chk.error(
+                ("sensing", "smoothing_beams"),
+                "applies to 2D lidar only (the 3D scan perception does not smooth ranges); "
+                "the campaign has a 3D controller",
+            )
+        if s.elevation_resolution_deg is not None and 2 in dims:
+            raise chk.error(
+                ("sensing", "elevation_resolution_deg"),
+                "applies to a 3D range sensor only; the campaign has a 2D controller",
+            )
+    else:
+        for key in (
+            "range",
+            "resolution_deg",
+            "elevation_resolution_deg",
+            "smoothing_beams",
+        ):
+            if getattr(s, key) is not None:
+                raise chk.error(
+                    ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
+                )
+        for key in ("noise_std", "dropout"):
+            if getattr(s, key) != 0.0:
+                raise chk.error(
+                    ("sensing", key),
+                    f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
+                )
+    from hybridnav.campaign.scenarios import DROPOUT_IN_SCENARIOS
+
+    if s.dropout > 0.0 and not DROPOUT_IN_SCENARIOS:
+        raise chk.error(
+            ("sensing", "dropout"),
+            "dropped beams are not available in this version's scenario files, so a run "
+            "could not be rerun from its file; leave dropout out",
+        )
+    return CampaignSensing(
+        type=s.type,
+        range=s.range,
+        resolution_deg=s.resolution_deg,
+        elevation_resolution_deg=s.elevation_resolution_deg,
+        noise_std=s.noise_std,
+        dropout=s.dropout,
+        smoothing_beams=s.smoothing_beams,
+        seed=s.seed,
+    )
+
+
+def _robot_model(
+    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: _Checker
+) -> tuple[float | str | None, Any]:
+    """The unicycle's heading rule and :class:`UnicycleParams` (None for the single
+    integrator), with the robot keys checked against the model."""
+    from hybridnav.scenario import UNICYCLE_CONTROLLERS
+
+    robot = doc.robot
+    if robot.model != "unicycle":
+        for key in UNICYCLE_ROBOT_KEYS:
+            if getattr(robot, key) is not None:
+                raise chk.error(
+                    ("robot", key), f"applies to model: unicycle only (model is {robot.model})"
+                )
+        return None, None
+    for i, c in enumerate(controllers):
+        if c.type not in UNICYCLE_CONTROLLERS:
+            raise chk.error(
+                ("controllers", i, "type"),
+                f"model: unicycle runs with {' or '.join(UNICYCLE_CONTROLLERS)} "
+                f"(the 2D hybrid controllers, §4.7.1), not {c.type}",
+            )
+    from hybridnav.control.unicycle import UnicycleParams
+
+    given = {
+        k: getattr(robot, k)
+        for k in ("max_speed", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
+        if getattr(robot, k) is not None
+    }
+    try:
+        unicycle = UnicycleParams(**given)
+    except ParameterError as e:
+        raise chk.error(("robot", e.key), e.rule) from None
+    heading = robot.heading_deg if robot.heading_deg is not None else "random"
+    return heading, unicycle
+
+
+def _simulation_rules(doc: CampaignFile, chk: _Checker) -> None:
+    s = doc.simulation
+    if s.dt >= s.t_max:
+        raise chk.error(
+            ("simulation", "dt"), f"must be smaller than t_max = {s.t_max!r}, got {s.dt!r}"
+        )
+    if s.control_rate is not None and 1.0 / s.control_rate < s.dt:
+        raise chk.error(
+            ("simulation", "control_rate"),
+            f"the control period 1/control_rate = {1.0 / s.control_rate:.6g} s is shorter "
+            f"than the integration step dt = {s.dt!r} s",
+        )
+
+
+def _campaign_loc(key: str, i: int, given: ControllerModel) -> tuple[str | int, ...] | None:
+    """Where a scenario key the loader refused lives in the campaign file (None: not a
+    key of the file, e.g. the start: those runs end ``rejected``)."""
+    head, _, rest = key.partition(".")
+    if head in ("sensing", "simulation") and rest:
+        return (head, rest)
+    if head == "robot" and rest and not rest.startswith("start"):
+        return ("robot", rest)
+    if head == "controller" and rest:
+        if rest in given.params:
+            return ("controllers", i, "params", rest)
+        if rest == "safety_margin" and given.safety_margin is not None:
+            return ("controllers", i, "safety_margin")
+    return None
 
 
 def _trial(campaign: Campaign, doc: CampaignFile, chk: _Checker) -> None:
@@ -396,6 +645,7 @@ def _trial(campaign: Campaign, doc: CampaignFile, chk: _Checker) -> None:
     the controller refuses there is reported at that key (a start it refuses is not an
     error of the file: such runs end as ``rejected``)."""
     from hybridnav.campaign.runner import world_and_starts
+    from hybridnav.campaign.scenarios import loader_check, run_scenario_of
     from hybridnav.control.registry import family
 
     for i, c in enumerate(campaign.controllers):
@@ -409,17 +659,27 @@ def _trial(campaign: Campaign, doc: CampaignFile, chk: _Checker) -> None:
             gi = [x.name for x in campaign.groups].index(g.name)
             raise chk.error(("worlds", gi, "starts"), "the grid has no free start")
         fam = family(c.type)
-        overrides = fam.overrides_for(c.params, "map")
+        overrides = fam.overrides_for(c.params, campaign.sensing.type, campaign.sensing.noise_std)
+        given = doc.controllers[i]
         try:
             fam.params_for_start(world, campaign.radius, c.safety_margin, overrides, starts[0])
         except ParameterError as e:
-            given = doc.controllers[i]
             if e.key in given.params:
                 raise chk.error(("controllers", i, "params", e.key), e.rule) from None
             if e.key == "safety_margin" and given.safety_margin is not None:
                 raise chk.error(("controllers", i, "safety_margin"), e.rule) from None
             if e.rule.startswith("unknown key"):
                 raise chk.error(("controllers", i, "params", e.key), e.rule) from None
+            continue
+        # the rules the scenario loader adds (sampled-data period, noise, sensing radius,
+        # unicycle band): a key of the file they refuse is reported at that key
+        scenario = run_scenario_of(campaign, g, c, world, starts[0], 0, 0)
+        try:
+            loader_check(scenario)
+        except ScenarioError as e:
+            loc = _campaign_loc(e.key, i, given)
+            if loc is not None:
+                raise chk.error(loc, e.rule) from None
 
 
 def parse_campaign(
@@ -452,12 +712,19 @@ def parse_campaign(
     except ValidationError as e:
         raise _as_campaign_error(_schema_error(e, CampaignFile, file, node)) from None
     chk = _Checker(file, node)
+    _simulation_rules(doc, chk)
     groups = _groups(doc, doc.robot.radius, chk)
     controllers = _controllers(doc, groups, chk)
+    sensing = _sensing(doc, controllers, chk)
+    heading, unicycle = _robot_model(doc, controllers, chk)
+    robot = doc.robot.model_dump()
+    if unicycle is not None:
+        robot["heading_deg"] = heading
     normalized: dict[str, Any] = {
         "name": doc.name if doc.name is not None else (name or Path(file).stem or "campaign"),
         "description": " ".join((doc.description or "").split()),
-        "robot": doc.robot.model_dump(),
+        "robot": robot,
+        "sensing": doc.sensing.model_dump(),
         "simulation": doc.simulation.model_dump(),
         "worlds": [
             {
@@ -473,6 +740,7 @@ def parse_campaign(
                     "clearance": doc.worlds[i].starts.clearance,
                     "min_distance": g.starts.min_distance,
                     "extent": g.starts.extent,
+                    "blocked_within": g.starts.blocked_within,
                 },
             }
             for i, g in enumerate(groups)
@@ -485,6 +753,7 @@ def parse_campaign(
                 "params": doc.controllers[i].params,
                 "worlds": list(c.worlds),
                 "expect_reached": c.expect_reached,
+                "expect_verdicts": c.expect_verdicts,
             }
             for i, c in enumerate(controllers)
         ],
@@ -501,6 +770,13 @@ def parse_campaign(
         controllers=controllers,
         normalized=normalized,
         source=source,
+        sensing=sensing,
+        control_rate=doc.simulation.control_rate,
+        stall_window=doc.simulation.stall_window,
+        stall_distance=doc.simulation.stall_distance,
+        model=doc.robot.model,
+        heading_deg=heading,
+        unicycle=unicycle,
     )
     if trial:
         _trial(campaign, doc, chk)

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hybridnav.campaign.verdicts import VERDICT_NAMES
 from hybridnav.errors import HybridnavError
 
 if TYPE_CHECKING:
@@ -33,6 +34,8 @@ if TYPE_CHECKING:
 __all__ = [
     "COLUMNS",
     "KEY_COLUMNS",
+    "TIMING_COLUMNS",
+    "NullableBool",
     "RunStore",
     "Table",
     "n_rows",
@@ -41,6 +44,13 @@ __all__ = [
     "row_key",
     "select",
 ]
+
+
+class NullableBool:
+    """The type of a verdict column: True, False or None (the claim does not apply);
+    object arrays in a table, nullable booleans in Parquet, ``true``/``false``/empty in
+    CSV."""
+
 
 COLUMNS: tuple[tuple[str, type], ...] = (
     ("world_group", str),
@@ -66,8 +76,27 @@ COLUMNS: tuple[tuple[str, type], ...] = (
     ("steps", int),
     ("wall_time_s", float),
     ("message", str),
+    ("cpu_time_s", float),
+    ("run_seed", int),
+    ("start_heading_deg", float),
+    *((name, NullableBool) for name in VERDICT_NAMES),
 )
-"""The columns of a row, in file order, with their types (start_z is NaN in 2D)."""
+"""The columns of a row, in file order, with their types (start_z is NaN in 2D; the
+verdict columns ``ok_*`` of :mod:`hybridnav.campaign.verdicts` are null where a claim
+does not apply)."""
+
+_ADDED_COLUMNS: dict[str, Any] = {
+    "cpu_time_s": math.nan,
+    "run_seed": 0,
+    "start_heading_deg": math.nan,
+    **{name: None for name in VERDICT_NAMES},
+}
+"""Columns added after the first campaigns ran, with the value rows written before them
+read as (null verdicts: not computed)."""
+
+TIMING_COLUMNS = ("wall_time_s", "cpu_time_s")
+"""The columns that differ between executions of the same run (everything else is a
+function of the campaign and the row's key)."""
 
 KEY_COLUMNS = ("world_group", "world_index", "start_index", "controller")
 """The columns that identify a run."""
@@ -102,11 +131,24 @@ def _columns_of(rows: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
     return {n: [r[n] for r in rows] for n in _NAMES}
 
 
+def _verdict(x: Any) -> bool | None:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return None
+    return bool(x)
+
+
 def _to_table(cols: Mapping[str, Sequence[Any]]) -> Table:
     out: Table = {}
+    size = len(cols["world_group"]) if "world_group" in cols else 0
     for n, tp in COLUMNS:
-        v = cols.get(n, [])
-        if tp is str:
+        v = cols.get(n)
+        if v is None:
+            v = [_ADDED_COLUMNS[n]] * size if n in _ADDED_COLUMNS else []
+        if tp is NullableBool:
+            arr = np.empty(len(v), dtype=object)
+            arr[:] = [_verdict(x) for x in v]
+            out[n] = arr
+        elif tp is str:
             out[n] = np.array([str(x) if x is not None else "" for x in v], dtype=object)
         elif tp is int:
             out[n] = np.array(v, dtype=np.int64)
@@ -143,7 +185,13 @@ def _write_parquet(cols: Mapping[str, Sequence[Any]], path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    types = {str: pa.string(), int: pa.int64(), float: pa.float64(), bool: pa.bool_()}
+    types = {
+        str: pa.string(),
+        int: pa.int64(),
+        float: pa.float64(),
+        bool: pa.bool_(),
+        NullableBool: pa.bool_(),
+    }
     table = pa.table({n: pa.array(_as_list(cols[n]), type=types[tp]) for n, tp in COLUMNS})
     pq.write_table(table, path)
 
@@ -155,6 +203,8 @@ def _read_parquet(path: Path) -> Table:
 
 
 def _csv_cell(v: Any, tp: type) -> str:
+    if tp is NullableBool:
+        return "" if v is None else ("true" if v else "false")
     if tp is bool:
         return "true" if v else "false"
     if tp is float:
@@ -185,8 +235,12 @@ def _read_csv(path: Path) -> Table:
     for n, tp in COLUMNS:
         cells = raw.get(n)
         if cells is None:
+            if n in _ADDED_COLUMNS:
+                continue
             raise HybridnavError(f"{path}: column {n!r} is missing")
-        if tp is bool:
+        if tp is NullableBool:
+            cols[n] = [None if x == "" else x == "true" for x in cells]
+        elif tp is bool:
             cols[n] = [x == "true" for x in cells]
         elif tp is int:
             cols[n] = [int(x) for x in cells]
@@ -270,7 +324,8 @@ class RunStore:
                     f"{out_dir}: --out: holds the rows of another campaign "
                     f"({old.get('campaign')!r}, fingerprint {old.get('fingerprint')}; this "
                     f"spec: {fp}); only worlds[].count, starts.per_world, expect_reached, "
-                    "name and description may change between runs into one directory"
+                    "expect_verdicts, name and description may change between runs into one "
+                    "directory"
                 )
         tmp = manifest.with_name("manifest.json.tmp")
         tmp.write_text(

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hybridnav.campaign.store import Table, n_rows, select
+from hybridnav.campaign.verdicts import VERDICT_NAMES
 
 if TYPE_CHECKING:
     from hybridnav.campaign.spec import Campaign
@@ -69,6 +70,18 @@ def ordered_statuses(statuses: Sequence[str]) -> list[str]:
     return [s for s in STATUS_ORDER if s in present] + sorted(present - set(STATUS_ORDER))
 
 
+def verdict_stats(t: Table) -> dict[str, dict[str, int]]:
+    """Per verdict: the rows it was checked on (not null) and those that broke it."""
+    out: dict[str, dict[str, int]] = {}
+    for name in VERDICT_NAMES:
+        col = t[name]
+        out[name] = {
+            "checked": int(sum(v is not None for v in col)),
+            "violations": int(sum(v is False for v in col)),
+        }
+    return out
+
+
 def controller_stats(t: Table) -> dict[str, Any]:
     """The summary numbers of a set of rows (one controller's, usually)."""
     n = n_rows(t)
@@ -102,6 +115,11 @@ def controller_stats(t: Table) -> dict[str, Any]:
         "mean_jumps": _mean(t["jumps"][simulated].astype(float)),
         "mean_wall_time_s": _mean(t["wall_time_s"]),
         "total_wall_time_s": float(np.nansum(t["wall_time_s"])) if n else 0.0,
+        "mean_cpu_time_s": _mean(t["cpu_time_s"]),
+        "total_cpu_time_s": float(np.nansum(t["cpu_time_s"])) if n else 0.0,
+        "runs_with_jumps": int((t["jumps"] > 0).sum()),
+        "verdicts": verdict_stats(t),
+        "violating_runs": int(sum(any(t[v][i] is False for v in VERDICT_NAMES) for i in range(n))),
     }
 
 
@@ -148,22 +166,37 @@ def summarize(t: Table, campaign: Campaign) -> dict[str, Any]:
 
 def expectations(t: Table, campaign: Campaign) -> list[dict[str, Any]]:
     """For each controller with ``expect_reached``: whether every run reached the target
-    without collision, and how many did not."""
+    without collision, and how many did not; with ``expect_verdicts``: whether no run
+    broke a verdict, and how many did."""
     out = []
     for c in campaign.controllers:
-        if not c.expect_reached:
-            continue
         mine = t["controller"] == c.name
-        bad = mine & ~(t["reached"].astype(bool) & ~t["collided"].astype(bool))
-        out.append(
-            {
-                "controller": c.name,
-                "expect_reached": True,
-                "runs": int(mine.sum()),
-                "failures": int(bad.sum()),
-                "met": not bool(bad.any()),
-            }
-        )
+        if c.expect_reached:
+            bad = mine & ~(t["reached"].astype(bool) & ~t["collided"].astype(bool))
+            out.append(
+                {
+                    "controller": c.name,
+                    "expect_reached": True,
+                    "runs": int(mine.sum()),
+                    "failures": int(bad.sum()),
+                    "met": not bool(bad.any()),
+                }
+            )
+        if c.expect_verdicts:
+            broke = np.array(
+                [any(t[v][i] is False for v in VERDICT_NAMES) for i in range(n_rows(t))],
+                dtype=bool,
+            )
+            bad = mine & broke
+            out.append(
+                {
+                    "controller": c.name,
+                    "expect_verdicts": True,
+                    "runs": int(mine.sum()),
+                    "failures": int(bad.sum()),
+                    "met": not bool(bad.any()),
+                }
+            )
     return out
 
 
@@ -221,6 +254,30 @@ def _cells(s: Mapping[str, Any]) -> list[str]:
     ]
 
 
+_VERDICT_HEADERS = {
+    "ok_clearance": "clearance ≥ rs − tol",
+    "ok_arrival": "arrival",
+    "ok_finite_jumps": "finite jumps",
+    "ok_hit_decrease": "hit-point decrease (Thm 4.1)",
+    "ok_u_continuity": "u continuous (Prop 3.1)",
+    "ok_no_half_line_return": "no half-line return (Lem 3.3)",
+    "ok_plane": "plane P(h, a) (ch5)",
+    "ok_norm_nonincreasing": "‖x‖ non-increasing (Thm 5.2 iv)",
+}
+
+
+def _verdict_cells(s: Mapping[str, Any]) -> list[str]:
+    cells = [str(s["runs"])]
+    for v in VERDICT_NAMES:
+        c = s["verdicts"][v]
+        cells.append(f"{c['violations']} / {c['checked']}" if c["checked"] else "–")
+    cells.append(str(s["violating_runs"]))
+    cells.append(str(s["runs_with_jumps"]))
+    cpu = s["mean_cpu_time_s"]
+    cells.append(_fmt(cpu) if math.isfinite(cpu) else "–")
+    return cells
+
+
 def _md_table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
     lines.extend("| " + " | ".join(r) + " |" for r in rows)
@@ -256,15 +313,34 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
                 ],
             )
         )
+    out += ["", "## Verdicts (runs that broke the claim / runs it applies to)", ""]
+    out.append(
+        _md_table(
+            (
+                "controller",
+                "runs",
+                *(_VERDICT_HEADERS[v] for v in VERDICT_NAMES),
+                "violating runs",
+                "runs with a jump",
+                "CPU s / run",
+            ),
+            [[f"`{s['controller']}`", *_verdict_cells(s)] for s in summary["by_controller"]],
+        )
+    )
+    files = summary.get("violation_files")
+    if files:
+        out += ["", f"{len(files)} scenario file(s) of violating runs in `violations/`."]
     exp = summary.get("expectations") or []
     if exp:
         out += ["", "## Expectations", ""]
         for e in exp:
             verdict = "met" if e["met"] else f"NOT met ({e['failures']} of {e['runs']} runs)"
-            out.append(
-                f"- `{e['controller']}` reaches the target without collision from every "
-                f"start: {verdict}"
+            what = (
+                "keeps every verdict on every run"
+                if e.get("expect_verdicts")
+                else "reaches the target without collision from every start"
             )
+            out.append(f"- `{e['controller']}` {what}: {verdict}")
     out += [
         "",
         "Rates are over all runs; clearance and jumps over simulated runs; path length, "

@@ -457,13 +457,13 @@ def worst_case_steps(
     η² + (1 − |η|)² ≤ 1), so δ1 ≤ κr(ra + γ)T.  ``max_speed`` bounds both further.
     """
     T = control_period
-    r0 = max((math.sqrt(sum(float(v) ** 2 for v in s)) for s in starts), default=0.0)
+    # math.hypot: no overflow of the squares for far-away points (float ** 2 raises)
+    r0 = max((math.hypot(*(float(v) for v in s)) for s in starts), default=0.0)
     reach = 0.0
     for o in world.obstacles:
         b = o.bounds
-        corners = max(abs(b[0]), abs(b[3])) ** 2 + max(abs(b[1]), abs(b[4])) ** 2
-        corners += max(abs(b[2]), abs(b[5])) ** 2
-        reach = max(reach, math.sqrt(corners))
+        corner = (max(abs(b[0]), abs(b[3])), max(abs(b[1]), abs(b[4])), max(abs(b[2]), abs(b[5])))
+        reach = max(reach, math.hypot(*corner))
     m_reach = reach + params.ra + params.gamma_s
     ks_t = params.kappa_s * T
     x_max = min(r0, m_reach / (1.0 - ks_t)) if ks_t < 1.0 else r0

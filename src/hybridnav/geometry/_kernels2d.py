@@ -695,6 +695,8 @@ def _observe(data: np.ndarray, px: float, py: float) -> tuple[int, float, float,
     if n == 0:
         return -1, np.inf, np.nan, np.nan, 0, np.inf
     k, _ = _nearest(data, px, py)
+    if k < 0:  # every distance overflowed to inf (obstacles ~1e154 m away): none in reach
+        return -1, np.inf, np.nan, np.nan, 0, np.inf
     off = int(data[2 + k])
     d, cx, cy = _rec_foot(data, off, px, py)
     if d == 0.0:

@@ -169,7 +169,7 @@ def _assumption_4_1(
 ) -> _Assumption41:
     scale = _scale(world)
     w_ra = eroded_free_space(world, ra, quad_segs, union)
-    n = path_components(w_ra, touch_tol=-1.0, min_area=(1e-9 * scale) ** 2)
+    n = path_components(w_ra, touch_tol=-1.0, min_area=1e-18 * scale * scale)  # no OverflowError
     d0 = float(world.target_clearance)
     reasons: list[str] = []
     if n == 0:
@@ -569,7 +569,7 @@ def _admissibility(
     if not above:
         reasons.append(f"α = {a:g} must be greater than ra = {r:g} (Lemma 4.3: α ∈ (ra, ᾱ])")
     scale = _scale(world)
-    n_alpha = path_components(w_alpha, touch_tol=1e-9 * scale, min_area=(1e-9 * scale) ** 2)
+    n_alpha = path_components(w_alpha, touch_tol=1e-9 * scale, min_area=1e-18 * scale * scale)
     d_w = float(shapely.Point(0.0, 0.0).distance(w_alpha)) if n_alpha else math.inf
     if n_alpha == 0:
         reasons.append(

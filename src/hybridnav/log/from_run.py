@@ -136,7 +136,9 @@ def _lidar_for(scenario: Scenario, map_scan_range: float) -> Any:
     if sens.type == "lidar":
         assert sens.range is not None
         res = sens.resolution_deg if sens.resolution_deg is not None else 1.0
-        return Lidar2D(range=sens.range, resolution_deg=res, noise_std=sens.noise_std)
+        return Lidar2D(
+            range=sens.range, resolution_deg=res, noise_std=sens.noise_std, dropout=sens.dropout
+        )
     return Lidar2D(range=map_scan_range, resolution_deg=1.0)
 
 

@@ -6,9 +6,9 @@ description: >
   1 m, 1°, 5 Hz, σ = 0.01 m, gains 1.  The robot drives into the pocket of a U-shaped
   obstacle, switches to obstacle avoidance, is wedged in the pocket's corners (the ring
   touches two walls), leaves the pocket and goes round to the target.  ε = 0.12 and the
-  layers γ = 0.162, γs = 0.14 are not the thesis's: Lemma 4.5 bounds ε by ε_h < ra = 0.135
-  (the thesis's ε = 0.15 is not admissible), and the unicycle's turning distance at 5 Hz
-  needs γs + rs above it (hybridnav check).
+  layers γ = 0.16, γs = 0.12 are not the thesis's: Lemma 4.5 bounds ε by ε_h < ra = 0.135
+  (the thesis's ε = 0.15 is not admissible), and the thesis gives no γ or γs; the
+  unicycle's landing and turn rules at 5 Hz accept these (hybridnav check).
 robot:
   radius: 0.105
   start: [-2.2, 0.1]

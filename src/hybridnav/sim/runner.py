@@ -140,6 +140,7 @@ def run_physics_start(
         range=sens.range,
         resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
         noise_std=sens.noise_std,
+        dropout=sens.dropout,
     )
     return run_in_world(
         scenario.world,
@@ -213,7 +214,9 @@ def run_in_world(
     else:
         from hybridnav.perception.scan2d import ScanPerception
 
-        perception = ScanPerception(params.r, params.rs, params.gamma, smoothing_beams=beams)
+        perception = ScanPerception(
+            params.r, params.rs, params.gamma, smoothing_beams=beams, noise_std=lidar.noise_std
+        )
     controller = UnicycleController(fam.make_controller(params), up)
     sim = PhysicsSim(world, (float(start[0]), float(start[1]), float(heading)), lidar, rb, cfg)
     run = sim.run(

@@ -142,14 +142,42 @@ class NavigationFunction(SingleModeController):
             gb2 += others * g2
         k = self.kappa
         g = x1 * x1 + x2 * x2
-        s = g**k + beta
-        if not s > 0.0:
+        try:
+            s = g**k + beta
+            if not s > 0.0:
+                return (0.0, 0.0)
+            pre = s ** (-1.0 / k - 1.0)
+            out = (
+                pre * (beta * 2.0 * x1 - (g / k) * gb1),
+                pre * (beta * 2.0 * x2 - (g / k) * gb2),
+            )
+        except OverflowError:  # g**k beyond the float range
+            out = (math.nan, math.nan)
+        if math.isfinite(out[0]) and math.isfinite(out[1]):
+            return out
+        return self._gradient_scaled(x1, x2, betas, grads)
+
+    def _gradient_scaled(
+        self, x1: float, x2: float, betas: list[float], grads: list[tuple[float, float]]
+    ) -> tuple[float, float]:
+        """∇φ where β or ‖x‖^{2κ} overflow (many obstacles, far points): with
+        ∇β = β Σ_j ∇β_j/β_j, ∇φ = β (g^κ + β)^{−1/κ−1} (2x − (g/κ) Σ_j ∇β_j/β_j), the
+        scalar factor taken in logarithms (and capped at 1e300)."""
+        if any(b <= 0.0 for b in betas):  # outside the free space: no descent direction
             return (0.0, 0.0)
-        pre = s ** (-1.0 / k - 1.0)
-        return (
-            pre * (beta * 2.0 * x1 - (g / k) * gb1),
-            pre * (beta * 2.0 * x2 - (g / k) * gb2),
-        )
+        k = self.kappa
+        g = x1 * x1 + x2 * x2
+        if g == 0.0:
+            return (0.0, 0.0)
+        s1 = sum(g1 / b for b, (g1, _) in zip(betas, grads, strict=True))
+        s2 = sum(g2 / b for b, (_, g2) in zip(betas, grads, strict=True))
+        log_beta = sum(math.log(b) for b in betas)
+        log_gk = k * math.log(g)
+        hi = max(log_beta, log_gk)
+        log_s = hi + math.log(math.exp(log_beta - hi) + math.exp(log_gk - hi))
+        log_f = log_beta - (1.0 / k + 1.0) * log_s
+        f = math.exp(min(log_f, 500.0))
+        return (f * (2.0 * x1 - (g / k) * s1), f * (2.0 * x2 - (g / k) * s2))
 
     def flow(self, x: NDArray[np.float64], q: Any, obs: Any) -> tuple[float, float]:
         """u = −k ∇φ(x), its norm capped at ``max_speed`` (the same direction, so the same
