@@ -460,7 +460,7 @@ def run_scenario(
             "control_rate": sim.control_rate,
             "stall_window": sim.stall_window,
             "stall_distance": sim.stall_distance,
-            "max_wall_time": getattr(sim, "max_wall_time", DEFAULT_MAX_WALL_TIME),
+            "max_wall_time": sim.max_wall_time,
         }
         if scenario.model == "unicycle":
             run = run_unicycle_start(
