@@ -13,7 +13,6 @@ keys and the sensing with the run's own noise seed; ``hybridnav run FILE`` rerun
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import re
 from collections.abc import Mapping
@@ -38,11 +37,6 @@ __all__ = [
     "start_heading_deg",
     "world_document",
 ]
-
-DROPOUT_IN_SCENARIOS = "dropout" in {f.name for f in dataclasses.fields(SensingSpec)}
-"""Whether this version's scenario files take ``sensing.dropout`` (a campaign with
-dropped beams is refused without it)."""
-
 
 def row_id(group: str, world_index: int, start_index: int, controller: str) -> str:
     """A file-name-safe id of a row's key: ``<group>-w<j>-s<k>-<controller>``."""
@@ -73,11 +67,8 @@ def _sensing_spec(campaign: Campaign, seed: int) -> SensingSpec:
         "seed": seed,
         "elevation_resolution_deg": s.elevation_resolution_deg,
         "smoothing_beams": s.smoothing_beams,
+        "dropout": s.dropout,
     }
-    if DROPOUT_IN_SCENARIOS:
-        given["dropout"] = s.dropout
-    elif s.dropout > 0.0:
-        raise ValueError("sensing.dropout needs a version whose scenario files take it")
     return SensingSpec(**given)
 
 

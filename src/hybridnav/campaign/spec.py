@@ -553,14 +553,6 @@ def _sensing(
                     ("sensing", key),
                     f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
                 )
-    from hybridnav.campaign.scenarios import DROPOUT_IN_SCENARIOS
-
-    if s.dropout > 0.0 and not DROPOUT_IN_SCENARIOS:
-        raise chk.error(
-            ("sensing", "dropout"),
-            "dropped beams are not available in this version's scenario files, so a run "
-            "could not be rerun from its file; leave dropout out",
-        )
     return CampaignSensing(
         type=s.type,
         range=s.range,

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from hybridnav.errors import ParameterError
+from hybridnav.perception.base import Observation
 from hybridnav.world import World, obstacle_label
 
 MAX_CONSECUTIVE_JUMPS = 8
@@ -98,3 +99,25 @@ def default_gamma(rs_bar: float, rs: float, ra: float) -> float:
     band of many metres.
     """
     return min(0.5 * (rs_bar - rs), max(2.0 * ra, 0.5))
+
+
+def band_keeping_vector(
+    x1: float, x2: float, m: int, obs: Observation, lam: float
+) -> tuple[float, float]:
+    """v_d(x, m) of (4.44), normalised: [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f with
+    f = (x − Π)/‖x − Π‖ (4.45); (0, 0) where f is undefined.
+
+    λ = 0 gives the unit rotational vector ν_m(f) of (4.11) (and, times ‖x‖, v of
+    (3.5)); λ = 1 a purely radial move away from the obstacle, λ = −1 towards it.  The
+    one band-keeping field of the chapter-3 and chapter-4 controllers and the unicycle.
+    """
+    n1 = x1 - obs.px
+    n2 = x2 - obs.py
+    nn = math.hypot(n1, n2)
+    if nn == 0.0 or not math.isfinite(nn):
+        return (0.0, 0.0)
+    f1 = n1 / nn
+    f2 = n2 / nn
+    c = m * (1.0 - lam * lam)
+    s = math.hypot(lam, c)  # ‖[[λ, c], [−c, λ]] f‖ = √(λ² + c²) ≥ √3/2
+    return ((lam * f1 + c * f2) / s, (-c * f1 + lam * f2) / s)

@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from hybridnav.control.common import (
     MAX_CONSECUTIVE_JUMPS,
+    band_keeping_vector,
     check_separation,
     default_gamma,
     default_safety_margin,
@@ -180,7 +181,10 @@ class HybridConvex2D:
         rho = obs.d - self._ra
         sigma = eta(rho, gamma_a, gamma_s)
         if rho < gamma_a:
-            v1, v2 = self.band_keeping_vector(x1, x2, m, obs, band_keeping_lambda(rho, gamma_a))
+            # v of (3.5) turned outwards: the unit field (4.44) times ‖x‖
+            w1, w2 = band_keeping_vector(x1, x2, m, obs, band_keeping_lambda(rho, gamma_a))
+            nx = math.hypot(x1, x2)
+            v1, v2 = w1 * nx, w2 * nx
         else:
             v1, v2 = self.rotational_vector(x1, x2, m, obs)
         a = -kappa * sigma
@@ -239,28 +243,6 @@ class HybridConvex2D:
             return (0.0, 0.0)
         scale = math.hypot(x1, x2) / nn
         return (m * n2 * scale, -m * n1 * scale)
-
-    def band_keeping_vector(
-        self, x1: float, x2: float, m: int, obs: Observation, lam: float
-    ) -> tuple[float, float]:
-        """v(x, m) turned outwards below the γa level, the chapter-4 field (4.44) in (3.5).
-
-        v_d = [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f with f = (x − Π)/‖x − Π‖, normalised
-        and scaled by ‖x‖ as v is: λ = 0 gives v (3.5) itself, λ = 1 a purely radial
-        move away from the obstacle.  See :func:`band_keeping_lambda`.
-        """
-        n1 = x1 - obs.px
-        n2 = x2 - obs.py
-        nn = math.hypot(n1, n2)
-        if nn == 0.0 or not math.isfinite(nn):
-            return (0.0, 0.0)
-        f1 = n1 / nn
-        f2 = n2 / nn
-        t = m * (1.0 - lam * lam)
-        w1 = lam * f1 + t * f2
-        w2 = -t * f1 + lam * f2
-        scale = math.hypot(x1, x2) / math.hypot(w1, w2)
-        return (w1 * scale, w2 * scale)
 
     def mode_selection(self, x1: float, x2: float) -> int:
         """M(x) of (3.23): −1 if xᵀs < 0, +1 if xᵀs > 0, +1 on the tie (SPEC §1)."""

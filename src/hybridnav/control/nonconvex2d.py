@@ -61,6 +61,7 @@ from numpy.typing import NDArray
 
 from hybridnav.control.common import (
     MAX_CONSECUTIVE_JUMPS,
+    band_keeping_vector,
     finite_positive,
     jump_settings,
 )
@@ -312,23 +313,6 @@ def band_keeping_lambda(rho: float, gamma: float, gamma_s: float) -> float:
     if rho <= hi:
         return 0.0
     return max((hi - rho) / (gamma - hi), -1.0)
-
-
-def band_keeping_vector(
-    x1: float, x2: float, m: int, obs: Observation, lam: float
-) -> tuple[float, float]:
-    """v_d(x, m) of (4.44), normalised: [[λ, m(1 − λ²)], [−m(1 − λ²), λ]] f with
-    f = (x − Π)/‖x − Π‖ (4.45); (0, 0) where f is undefined.  λ = 0 gives v (4.11)."""
-    n1 = x1 - obs.px
-    n2 = x2 - obs.py
-    nn = math.hypot(n1, n2)
-    if nn == 0.0 or not math.isfinite(nn):
-        return (0.0, 0.0)
-    f1 = n1 / nn
-    f2 = n2 / nn
-    c = m * (1.0 - lam * lam)
-    s = math.hypot(lam, c)  # ‖[[λ, c], [−c, λ]] f‖ = √(λ² + c²) ≥ √3/2
-    return ((lam * f1 + c * f2) / s, (-c * f1 + lam * f2) / s)
 
 
 def solver_config(params: Nonconvex2DParams, t_max: float, dt: float) -> SolverConfig:

@@ -81,6 +81,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hybridnav.control.common import band_keeping_vector
 from hybridnav.errors import ParameterError
 from hybridnav.perception.base import Observation, Perception2D
 
@@ -159,21 +160,7 @@ def band_keeping_field(
         raise ValueError(f"m must be 1 or -1 (obstacle avoidance), got {m!r}")
     if not gamma > 0.0:
         raise ValueError(f"gamma must be > 0, got {gamma!r}")
-    x1 = float(x[0])
-    x2 = float(x[1])
-    n1 = x1 - obs.px
-    n2 = x2 - obs.py
-    nn = math.hypot(n1, n2)
-    if nn == 0.0 or not math.isfinite(nn):
-        return (0.0, 0.0)
-    f1 = n1 / nn
-    f2 = n2 / nn
-    lam = band_lambda(obs.d - ra, gamma)
-    c = m * (1.0 - lam * lam)
-    v1 = lam * f1 + c * f2
-    v2 = -c * f1 + lam * f2
-    s = math.hypot(lam, c)  # ‖[[λ, c], [−c, λ]] f‖ = √(λ² + c²) ‖f‖, ≥ √3/2
-    return (v1 / s, v2 / s)
+    return band_keeping_vector(float(x[0]), float(x[1]), m, obs, band_lambda(obs.d - ra, gamma))
 
 
 def velocity_mapping(
