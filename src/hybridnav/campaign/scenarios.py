@@ -150,11 +150,9 @@ def loader_check(scenario: Scenario) -> float:
         scenario.max_speed,
         scenario.unicycle,
     )
-    beam_gap_check = getattr(sc, "beam_gap_check", None)  # the loader's beam-spacing rule
-    if beam_gap_check is not None:
-        gap = beam_gap_check(scenario.sensing, scenario.dimension, scenario.radius + rs)
-        if gap is not None:
-            raise chk.error(("sensing", "resolution_deg"), gap)
+    gap = sc.beam_gap_check(scenario.sensing, scenario.dimension, scenario.radius + rs)
+    if gap is not None:  # the loader's beam-spacing rule
+        raise chk.error(("sensing", "resolution_deg"), gap)
     return float(rs)
 
 
