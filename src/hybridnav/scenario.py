@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args, get_origin
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Protocol, Union, get_args, get_origin
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -1168,8 +1168,15 @@ def _robot(doc: ScenarioFile, chk: _Checker) -> tuple[tuple[float, ...], ...]:
     return tuple(tuple(float(c) for c in s) for s in starts)
 
 
-def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
-    s = doc.sensing if doc.sensing is not None else SensingModel()
+class ErrorAt(Protocol):
+    """What turns a key and a rule into the file's error (a scenario's or a campaign's)."""
+
+    def error(self, loc: tuple[str | int, ...], rule: str) -> Exception: ...
+
+
+def sensing_key_rules(s: Any, chk: ErrorAt) -> None:
+    """The ``sensing`` rules a scenario file and a campaign file share: a LiDAR needs its
+    range and an odd smoothing; the LiDAR keys apply to a LiDAR only."""
     if s.type == "lidar":
         if s.range is None:
             raise chk.error(
@@ -1180,18 +1187,23 @@ def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
                 ("sensing", "smoothing_beams"),
                 f"must be an odd number of beams (centred on each beam), got {s.smoothing_beams}",
             )
-    else:
-        for key in ("range", "resolution_deg", "elevation_resolution_deg", "smoothing_beams"):
-            if getattr(s, key) is not None:
-                raise chk.error(
-                    ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
-                )
-        for key in ("noise_std", "dropout"):
-            if getattr(s, key) != 0.0:
-                raise chk.error(
-                    ("sensing", key),
-                    f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
-                )
+        return
+    for key in ("range", "resolution_deg", "elevation_resolution_deg", "smoothing_beams"):
+        if getattr(s, key) is not None:
+            raise chk.error(
+                ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
+            )
+    for key in ("noise_std", "dropout"):
+        if getattr(s, key) != 0.0:
+            raise chk.error(
+                ("sensing", key),
+                f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
+            )
+
+
+def _sensing(doc: ScenarioFile, chk: _Checker) -> SensingSpec:
+    s = doc.sensing if doc.sensing is not None else SensingModel()
+    sensing_key_rules(s, chk)
     if s.type not in AVAILABLE_SENSING:
         raise chk.error(
             ("sensing", "type"),

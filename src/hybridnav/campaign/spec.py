@@ -41,6 +41,7 @@ from hybridnav.scenario import (
     _read_yaml,
     _schema_error,
     dotted,
+    sensing_key_rules,
     shipped_yaml_files,
 )
 
@@ -514,16 +515,8 @@ def _sensing(
     """``sensing`` against the rules of a scenario file's (a LiDAR needs its range; the
     LiDAR keys apply to a LiDAR only; smoothing is 2D only, elevation 3D only)."""
     s = doc.sensing
+    sensing_key_rules(s, chk)
     if s.type == "lidar":
-        if s.range is None:
-            raise chk.error(
-                ("sensing", "range"), "required when sensing.type is lidar (the sensing radius Rs)"
-            )
-        if s.smoothing_beams is not None and s.smoothing_beams % 2 == 0:
-            raise chk.error(
-                ("sensing", "smoothing_beams"),
-                f"must be an odd number of beams (centred on each beam), got {s.smoothing_beams}",
-            )
         dims = {c.dimension for c in controllers}
         if s.smoothing_beams is not None and 3 in dims:
             raise chk.error(
@@ -536,23 +529,6 @@ def _sensing(
                 ("sensing", "elevation_resolution_deg"),
                 "applies to a 3D range sensor only; the campaign has a 2D controller",
             )
-    else:
-        for key in (
-            "range",
-            "resolution_deg",
-            "elevation_resolution_deg",
-            "smoothing_beams",
-        ):
-            if getattr(s, key) is not None:
-                raise chk.error(
-                    ("sensing", key), f"applies to sensing.type: lidar only (type is {s.type})"
-                )
-        for key in ("noise_std", "dropout"):
-            if getattr(s, key) != 0.0:
-                raise chk.error(
-                    ("sensing", key),
-                    f"applies to sensing.type: lidar only (type is {s.type}); remove it or set 0",
-                )
     return CampaignSensing(
         type=s.type,
         range=s.range,
