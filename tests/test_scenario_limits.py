@@ -463,3 +463,42 @@ def test_tiny_safety_margin_is_refused() -> None:
     """rs = 1e-300 loaded, and a baseline's step cap rs/4 made its run crawl."""
     err = refusal(changed("fig1-3-nf", set_in("controller", "safety_margin", value=1e-300)))
     assert err.key == "controller.safety_margin" and "10⁻⁶" in err.rule
+
+
+def test_dropout_beyond_the_measured_envelope_is_refused() -> None:
+    """Above MEASURED_DROPOUT the file is refused whatever its geometry; at it, fig3-8 loads."""
+    from hybridnav.scenario import MEASURED_DROPOUT
+
+    ok = load_scenario_text(changed("fig3-8", set_in("sensing", "dropout", value=MEASURED_DROPOUT)))
+    assert ok.sensing.dropout == MEASURED_DROPOUT
+    err = refusal(changed("fig3-8", set_in("sensing", "dropout", value=MEASURED_DROPOUT * 1.5)))
+    assert err.key == "sensing.dropout" and "envelope" in err.rule, err
+
+
+def test_dropout_gap_rule_names_the_dropout_that_passes() -> None:
+    """fig5-3-lidar with coarse 4° beams: a dropout whose likely gaps of missing beams are
+    wider than ra at ra + γ is refused, with the largest dropout that passes; that one
+    loads and one 5 % above it does not."""
+    def coarse(p: float) -> Callable[[Doc], None]:
+        def edit(doc: Doc) -> None:
+            doc["sensing"].update(resolution_deg=4.0, elevation_resolution_deg=4.0, dropout=p)
+
+        return edit
+
+    err = refusal(changed("fig5-3-lidar", coarse(0.09)))
+    assert err.key == "sensing.dropout" and "apart, more than ra" in err.rule, err
+    best = float(err.rule.split("a dropout of at most ")[1].split(",")[0])
+    assert 0.0 < best < 0.09
+    assert load_scenario_text(changed("fig5-3-lidar", coarse(best * 0.999))).sensing.dropout > 0
+    with pytest.raises(ScenarioError):
+        parse_scenario(changed("fig5-3-lidar", coarse(best * 1.05)))
+
+
+def test_widest_likely_gap() -> None:
+    """k is the shortest run of dropped beams with n·p^k below the per-scan bound."""
+    from hybridnav.scenario import GAP_PROBABILITY_PER_SCAN, _widest_likely_gap
+
+    for n, p in ((360.0, 0.01), (720.0, 0.1), (4140.0, 0.05)):
+        k = _widest_likely_gap(n, p)
+        assert n * p**k <= GAP_PROBABILITY_PER_SCAN < n * p ** (k - 1)
+    assert _widest_likely_gap(360.0, 0.0) == 0

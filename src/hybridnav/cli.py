@@ -437,6 +437,13 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_schema(args: argparse.Namespace) -> int:
+    from hybridnav.schema import scenario_schema
+
+    _dump_json(scenario_schema(), sys.stdout)
+    return EXIT_OK
+
+
 def _cmd_sim(args: argparse.Namespace) -> int:
     from hybridnav.sim import require_mujoco
 
@@ -604,6 +611,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p_list.add_argument("--json", action="store_true", help="print one JSON array")
     p_list.set_defaults(func=_cmd_list)
+
+    p_schema = sub.add_parser(
+        "schema",
+        help="print the JSON Schema of the scenario file",
+        description="Print the JSON Schema (draft 2020-12) of the scenario file, generated "
+        "from the loader's own models: editors can validate and complete scenario files "
+        "with it. The rules between keys (dimensions, admissible ranges derived from the "
+        "world) are checked by `hybridnav check`.",
+    )
+    p_schema.set_defaults(func=_cmd_schema)
 
     p_camp = sub.add_parser(
         "campaign",

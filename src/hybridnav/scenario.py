@@ -1560,7 +1560,7 @@ _DEFAULT_TURN_RATE = 2.84
 """ωmax of a unicycle without ``max_turn_rate`` (the Turtlebot3 Burger's, UnicycleParams)."""
 
 
-def _beam_counts(sensing: SensingModel, dim: int) -> tuple[float, float, float]:
+def _beam_counts(sensing: SensingModel | SensingSpec, dim: int) -> tuple[float, float, float]:
     """(beams per scan, azimuth spacing, elevation spacing in degrees) of a LiDAR."""
     az = sensing.resolution_deg or (_DEFAULT_RES_2D if dim == 2 else _DEFAULT_RES_3D)
     n = 360.0 / az
@@ -1644,6 +1644,70 @@ def beam_gap_check(sensing: SensingSpec, dim: int, ra: float) -> str | None:
         f"{sensing.range:g} m, more than ra = r + rs = {ra:.4g} m (an obstacle narrower "
         f"than that could lie between two beams unseen): a resolution of at most "
         f"{best:.4g}° or a range of at most {longest:.4g} m"
+    )
+
+
+GAP_PROBABILITY_PER_SCAN = 1e-6
+"""The dropout rule's bound on the chance that one scan holds a run of dropped beams
+wider than the beam-spacing rule allows (:func:`dropout_gap_check`)."""
+
+MEASURED_DROPOUT = 0.10
+"""The largest dropped-beam fraction the sensor-based controllers were measured at
+(docs/sensor-safety.md, "The envelope"): above it the loader refuses the file."""
+
+
+def _widest_likely_gap(n: float, p: float) -> int:
+    """k: the fewest consecutive dropped beams whose chance somewhere in a scan of n beams,
+    at most n·p^k, is below GAP_PROBABILITY_PER_SCAN (0 when p = 0)."""
+    if p <= 0.0:
+        return 0
+    k = math.ceil(math.log(GAP_PROBABILITY_PER_SCAN / n) / math.log(p))
+    return max(1, min(k, int(n)))
+
+
+def dropout_gap_check(
+    sensing: SensingSpec, dim: int, ra: float, gamma: float
+) -> tuple[str, str] | None:
+    """The dropped-beam rule: (key, reason) when it fails, None when it holds.
+
+    A LiDAR that drops each beam with probability p leaves runs of missing beams; a run
+    of k has probability at most n·p^k somewhere in a scan of n beams.  With k the
+    shortest run whose probability is below :data:`GAP_PROBABILITY_PER_SCAN`, the widest
+    gap to be expected between valid beams is (k + 1)·Δθ.  The beam-spacing rule of
+    :func:`beam_gap_check` must then hold for that gap at the distance ra + γ where the
+    controller enters the band, 2·(ra + γ)·sin((k + 1)Δθ/2) ≤ ra, so no obstacle wider than
+    B(x, ra) hides in a gap of dropped beams where the controller decides.  Beyond the
+    measured envelope (p > :data:`MEASURED_DROPOUT`) the file is refused whatever the
+    geometry: the guarantee is measured, not proved (docs/sensor-safety.md).
+    """
+    p = sensing.dropout
+    if sensing.type != "lidar" or p <= 0.0:
+        return None
+    if p > MEASURED_DROPOUT:
+        return "dropout", (
+            f"{p:g} of the beams dropped is outside the envelope the sensor-based "
+            f"controllers were measured in (at most {MEASURED_DROPOUT:g}, "
+            "docs/sensor-safety.md): at most that"
+        )
+    n, az, el = _beam_counts(sensing, dim)
+    worst = max(az, el)
+    k = _widest_likely_gap(n, p)
+    reach = ra + gamma
+    chord = 2.0 * reach * math.sin(math.radians((k + 1) * worst) / 2.0)
+    if chord <= ra:
+        return None
+    k_max = math.floor(2.0 * math.degrees(math.asin(min(1.0, ra / (2.0 * reach)))) / worst) - 1
+    if k_max >= 1:
+        p_max = (GAP_PROBABILITY_PER_SCAN / n) ** (1.0 / k_max)
+        nearest = f"a dropout of at most {p_max:.3g}, or finer beams"
+    else:
+        nearest = "finer beams (at this spacing one dropped beam is already too wide a gap)"
+    return "dropout", (
+        f"with {p:g} of the beams dropped, runs of {k} dropped beams ({k + 1} × {worst:g}° "
+        f"between valid beams) are likelier than {GAP_PROBABILITY_PER_SCAN:g} per scan of "
+        f"{n:.0f} beams; at the band's edge ra + γ = {reach:.4g} m they are {chord:.4g} m "
+        f"apart, more than ra = {ra:.4g} m (an obstacle could hide there where the "
+        f"controller decides): {nearest}"
     )
 
 
@@ -1915,6 +1979,10 @@ def _controller_check(
                 )
             if sensing.range is not None and fam.sensing_check is not None:
                 fam.sensing_check(p, sensing.range)
+            if gamma is not None:
+                bad = dropout_gap_check(sensing, len(x0), p.ra, gamma)
+                if bad is not None:
+                    raise chk.error(("sensing", bad[0]), bad[1])
             if unicycle is not None:
                 from hybridnav.control.unicycle import unicycle_check
 
