@@ -576,19 +576,14 @@ def test_every_schema_key_is_documented() -> None:
         mod.EllipsoidModel,
         mod.PolytopeModel,
         mod.ControllerModel,
-        mod.Convex2DKeys,
-        mod.Convex3DKeys,
-        mod.Nonconvex2DKeys,
-        mod.APFKeys,
-        mod.NavigationFunctionKeys,
-        mod.SeparatingHyperplaneKeys,
+        *(mod.controller_key_model(t) for t in mod.controller_types()),
         mod.SensingModel,
         mod.SimulationModel,
     ]
     for model in models:
         for key in model.model_fields:
             assert f"`{key}`" in doc or f"{key}:" in doc, f"{model.__name__}.{key}"
-    for ctype in mod.CONTROLLER_TYPES:
+    for ctype in mod.controller_types():
         assert f"`{ctype}`" in doc
 
 

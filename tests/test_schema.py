@@ -15,7 +15,8 @@ import yaml
 from hybridnav import cli
 from hybridnav.errors import ScenarioError
 from hybridnav.scenario import (
-    CONTROLLER_KEY_MODELS,
+    controller_key_model,
+    controller_types,
     list_scenarios,
     parse_scenario,
     shipped_scenario_path,
@@ -81,10 +82,10 @@ def test_the_schema_refuses_what_the_loader_refuses(what: str) -> None:
 
 def test_one_controller_alternative_per_type() -> None:
     alts = SCHEMA["$defs"]["ControllerModel"]["oneOf"]
-    assert sorted(a["properties"]["type"]["const"] for a in alts) == sorted(CONTROLLER_KEY_MODELS)
+    assert sorted(a["properties"]["type"]["const"] for a in alts) == sorted(controller_types())
     convex = next(a for a in alts if a["properties"]["type"]["const"] == "hybrid_convex_2d")
-    assert set(convex["properties"]) == {"type", "safety_margin", *CONTROLLER_KEY_MODELS[
-        "hybrid_convex_2d"].model_fields}
+    own = controller_key_model("hybrid_convex_2d").model_fields
+    assert set(convex["properties"]) == {"type", "safety_margin", *own}
 
 
 def test_the_command_prints_the_schema(capsys: pytest.CaptureFixture[str]) -> None:

@@ -437,6 +437,64 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _info(name: str | None) -> dict[str, Any]:
+    """What ``hybridnav info [CONTROLLER]`` says, from the families' declarations."""
+    from hybridnav.control.keys import info_row
+    from hybridnav.control.registry import FAMILY_NAMES, family
+
+    if name is None:
+        return {
+            "controllers": [
+                {
+                    "type": n,
+                    "dimension": family(n).dimension,
+                    "unicycle": family(n).unicycle,
+                    "summary": family(n).summary,
+                }
+                for n in sorted(FAMILY_NAMES)
+            ]
+        }
+    if name not in FAMILY_NAMES:
+        import difflib
+
+        near = difflib.get_close_matches(name, sorted(FAMILY_NAMES), n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise HybridnavError(
+            f"unknown controller type {name!r}{hint} (known: {', '.join(sorted(FAMILY_NAMES))})"
+        )
+    fam = family(name)
+    return {
+        "type": name,
+        "dimension": fam.dimension,
+        "unicycle": fam.unicycle,
+        "summary": fam.summary,
+        "keys": [info_row(k) for k in fam.keys],
+    }
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    info = _info(args.controller)
+    if args.json:
+        _dump_json(info, sys.stdout)
+        return EXIT_OK
+    if args.controller is None:
+        rows = [
+            [c["type"], f"{c['dimension']}D", "yes" if c["unicycle"] else "", c["summary"]]
+            for c in info["controllers"]
+        ]
+        print(_table(["type", "dim", "unicycle", "what"], rows, [False, False, False, False]))
+        print("\n`hybridnav info TYPE` lists a type's keys.")
+        return EXIT_OK
+    print(f"{info['type']} ({info['dimension']}D): {info['summary']}")
+    for k in info["keys"]:
+        head = f"{k['key']} ({k['type']}{', ' + k['unit'] if k['unit'] else ''})"
+        what = " — ".join(x for x in (k["thesis"], k["meaning"]) if x)
+        print(f"\n{head}: {what}" if what else f"\n{head}")
+        print(f"    default: {k['default']}")
+        print(f"    rule:    {k['rule']}")
+    return EXIT_OK
+
+
 def _cmd_schema(args: argparse.Namespace) -> int:
     from hybridnav.schema import scenario_schema
 
@@ -611,6 +669,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p_list.add_argument("--json", action="store_true", help="print one JSON array")
     p_list.set_defaults(func=_cmd_list)
+
+    p_info = sub.add_parser(
+        "info",
+        help="the controller types, or one type's keys",
+        description="List the controller types (built in and plugged in); with a type, "
+        "each of its keys with its thesis symbol, default rule and range.",
+    )
+    p_info.add_argument("controller", metavar="CONTROLLER", nargs="?", help="a controller type")
+    p_info.add_argument("--json", action="store_true", help="print one JSON object")
+    p_info.set_defaults(func=_cmd_info)
 
     p_schema = sub.add_parser(
         "schema",

@@ -36,6 +36,7 @@ name: ``load_scenario("fig3-7")``.
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 import types
@@ -47,17 +48,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal, Protocol, Union, get_args, get_origin
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
-from hybridnav.control.registry import FAMILY_NAMES
+from hybridnav.control.keys import SAFETY_MARGIN, Key, Unit, keys_with_unit
+from hybridnav.control.registry import FAMILY_NAMES, family
 from hybridnav.errors import ParameterError, ScenarioError
 
 if TYPE_CHECKING:  # the world (and geometry, numba) is imported only when a file is built
     from hybridnav.world import World
 
 __all__ = [
-    "AVAILABLE_CONTROLLERS",
-    "CONTROLLER_TYPES",
     "FrozenMapping",
     "Scenario",
     "SensingSpec",
@@ -72,22 +72,6 @@ __all__ = [
 # What this version implements.  Every key of INTERFACE.md parses; these decide which
 # values are refused as "not available yet".
 # --------------------------------------------------------------------------------------
-
-CONTROLLER_TYPES: Mapping[str, int | None] = types.MappingProxyType(
-    {
-        "hybrid_convex_2d": 2,
-        "hybrid_nonconvex_2d": 2,
-        "hybrid_convex_3d": 3,
-        "hybrid_sphere_3d": 3,
-        "apf": None,
-        "navigation_function": None,
-        "separating_hyperplane": None,
-    }
-)
-"""Every controller type INTERFACE.md names, with its dimension (None: 2D and 3D)."""
-
-AVAILABLE_CONTROLLERS = FAMILY_NAMES
-"""The controller types this version can run."""
 
 AVAILABLE_SENSING = frozenset({"map", "lidar"})
 """The sensing types this version can run."""
@@ -246,9 +230,6 @@ class RobotModel(_Model):
     """unicycle only (an addition): the exponent n of cos^{2n}((θ − θd)/2) in (4.47)."""
 
 
-UNICYCLE_CONTROLLERS = ("hybrid_convex_2d", "hybrid_nonconvex_2d")
-"""The controller types a ``model: unicycle`` robot can run (§4.7.1)."""
-
 UNICYCLE_KEYS = ("heading_deg", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
 """The robot keys that apply to ``model: unicycle`` only."""
 
@@ -262,97 +243,85 @@ class ControllerModel(_Model):
     safety_margin: Positive | None = None
 
 
-class Convex2DKeys(_Model):
-    """The keys ``type: hybrid_convex_2d`` takes besides ``type`` and ``safety_margin``."""
+# -- what the controller families declare (hybridnav.control.registry, control/keys.py) --
 
-    gamma: Positive | None = None
-    gamma_s: Positive | None = None
-    gamma_a: Positive | None = None
-    kappa: Positive | None = None
-    s: Vector | None = None
-    dwell_time: NonNegative | None = None
-    max_jumps: Annotated[int, Field(ge=1)] | None = None
-    online_gammas: bool | None = None
-    p: Positive | None = None
-
-
-class Convex3DKeys(_Model):
-    """The keys ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d`` take (chapter 5)."""
-
-    gamma: Positive | None = None
-    gamma_s: Positive | None = None
-    gamma_a: Positive | None = None
-    epsilon: Positive | None = None
-    kappa_s: Positive | None = None
-    kappa_r: Positive | None = None
-    dwell_time: NonNegative | None = None
-    max_jumps: Annotated[int, Field(ge=1)] | None = None
-
-
-class Nonconvex2DKeys(_Model):
-    """The keys ``type: hybrid_nonconvex_2d`` takes (chapter 4)."""
-
-    alpha: Positive | None = None
-    gamma: Positive | None = None
-    gamma_s: Positive | None = None
-    beta: Positive | None = None
-    require_assumption_4_2: bool | None = None
-    kappa_s: Positive | None = None
-    kappa_r: Positive | None = None
-    epsilon: Positive | None = None
-    delta: Positive | None = None
-    direction: Literal[1, -1] | None = None
-    dwell_time: NonNegative | None = None
-    max_jumps: Annotated[int, Field(ge=1)] | None = None
-    band_exit: Literal["gamma", "alpha"] | None = None
-    """An addition: leave avoidance at d ≥ ra + γ (4.21) or at d ≥ ra + α (Algorithm 4)."""
-
-
-# -- the SPEC §4 baselines (control/baselines/families.py) ---------------------------------
-
-
-class APFKeys(_Model):
-    """The keys ``type: apf`` takes (Khatib's potential field, SPEC §4)."""
-
-    k_att: Positive | None = None
-    k_rep: Positive | None = None
-    rho0: Positive | None = None
-
-
-class NavigationFunctionKeys(_Model):
-    """The keys ``type: navigation_function`` takes (Koditschek–Rimon (1.1), SPEC §4)."""
-
-    kappa: Positive | None = None
-    gain: Positive | None = None
-    workspace_disk: DiskModel | None = None
-
-
-class SeparatingHyperplaneKeys(_Model):
-    """The keys ``type: separating_hyperplane`` takes (Arslan–Koditschek, SPEC §4)."""
-
-    gain: Positive | None = None
-    sensing_range: Positive | None = None
-
-
-POINT_KEYS = frozenset({"workspace_disk"})
-"""Controller keys holding a point of the world ({center, radius}): given in the user's
-frame, stored in ``Scenario.controller_params`` in the target frame, like the world."""
-
-# -- end baselines ---------------------------------------------------------------------------
-
-
-CONTROLLER_KEY_MODELS: Mapping[str, type[_Model]] = types.MappingProxyType(
+_KIND_TYPES: Mapping[str, Any] = types.MappingProxyType(
     {
-        "hybrid_convex_2d": Convex2DKeys,
-        "hybrid_nonconvex_2d": Nonconvex2DKeys,
-        "hybrid_convex_3d": Convex3DKeys,
-        "hybrid_sphere_3d": Convex3DKeys,
-        "apf": APFKeys,
-        "navigation_function": NavigationFunctionKeys,
-        "separating_hyperplane": SeparatingHyperplaneKeys,
+        "positive": Positive,
+        "nonnegative": NonNegative,
+        "count": Annotated[int, Field(ge=1)],
+        "flag": bool,
+        "vector": Vector,
+        "disk": DiskModel,
     }
 )
-"""The schema of the type-specific keys of each available controller."""
+"""The value type of each key kind (``choice`` keys take a ``Literal`` of their choices)."""
+
+
+def _key_type(key: Key) -> Any:
+    if key.kind == "choice":
+        return Literal[key.choices]
+    return _KIND_TYPES[key.kind]
+
+
+def _keys_model(ctype: str, keys: Sequence[Key]) -> type[_Model]:
+    """The pydantic model of a type's own keys (all but ``safety_margin``), from its
+    declaration: each optional, typed by its kind, described by its meaning."""
+    fields: dict[str, Any] = {
+        k.name: (
+            _key_type(k) | None,
+            Field(default=None, description=f"{k.symbol}: {k.meaning}" if k.meaning else k.symbol),
+        )
+        for k in keys
+        if k.name != SAFETY_MARGIN
+    }
+    model: type[_Model] = create_model(
+        "".join(w.capitalize() for w in ctype.split("_")) + "Keys",
+        __base__=_Model,
+        __doc__=f"The keys ``type: {ctype}`` takes besides ``type`` and ``safety_margin``.",
+        **fields,
+    )
+    return model
+
+
+@functools.cache
+def controller_types() -> Mapping[str, int]:
+    """Every controller type this version runs, with its dimension (from its family)."""
+    return types.MappingProxyType({n: family(n).dimension for n in sorted(FAMILY_NAMES)})
+
+
+@functools.cache
+def controller_key_model(ctype: str) -> type[_Model]:
+    """The schema of a controller type's own keys, generated from its family's KEYS."""
+    return _keys_model(ctype, family(ctype).keys)
+
+
+def controller_keys(ctype: str) -> tuple[Key, ...]:
+    """The declared keys of a controller type (``safety_margin`` included)."""
+    return family(ctype).keys
+
+
+def unicycle_controllers() -> tuple[str, ...]:
+    """The controller types a ``model: unicycle`` robot can run (§4.7.1)."""
+    return tuple(n for n in sorted(FAMILY_NAMES) if family(n).unicycle)
+
+
+def _point_keys(ctype: str) -> frozenset[str]:
+    """Controller keys holding a point of the world ({center, radius}): given in the
+    user's frame, stored in ``Scenario.controller_params`` in the target frame."""
+    return frozenset(k.name for k in controller_keys(ctype) if k.kind == "disk")
+
+
+def __getattr__(name: str) -> Any:
+    """The derived tables under their old names (read lazily: building them imports the
+    controller families)."""
+    if name == "CONTROLLER_TYPES":
+        return controller_types()
+    if name == "CONTROLLER_KEY_MODELS":
+        return types.MappingProxyType({n: controller_key_model(n) for n in controller_types()})
+    if name == "UNICYCLE_CONTROLLERS":
+        return unicycle_controllers()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class SensingModel(_Model):
@@ -1084,24 +1053,18 @@ def _dimension(doc: ScenarioFile, chk: _Checker) -> int:
 def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
     """The controller's type-specific keys, checked against its type."""
     ctype = doc.controller.type
-    if ctype not in CONTROLLER_TYPES:
+    known = controller_types()
+    if ctype not in known:
         raise chk.error(
-            ("controller", "type"),
-            _unknown_key_rule(ctype, list(CONTROLLER_TYPES), "controller type"),
+            ("controller", "type"), _unknown_key_rule(ctype, list(known), "controller type")
         )
-    if ctype not in AVAILABLE_CONTROLLERS:
-        raise chk.error(
-            ("controller", "type"),
-            f"{ctype!r} is not available yet in this version "
-            f"(available: {', '.join(sorted(AVAILABLE_CONTROLLERS))})",
-        )
-    cdim = CONTROLLER_TYPES[ctype]
-    if cdim is not None and cdim != dim:
+    cdim = known[ctype]
+    if cdim != dim:
         raise chk.error(
             ("controller", "type"), f"{ctype} is a {cdim}D controller but the scenario is {dim}D"
         )
     extra = dict(doc.controller.model_extra or {})
-    keys_model = CONTROLLER_KEY_MODELS[ctype]
+    keys_model = controller_key_model(ctype)
     try:
         keys = keys_model.model_validate(extra)
     except ValidationError as e:
@@ -1113,30 +1076,36 @@ def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
             raise chk.error(("controller", *loc), rule) from None
         raise _schema_error(e, keys_model, chk.file, chk.node, ("controller",)) from None
     params = {k: getattr(keys, k) for k in keys.model_fields_set if getattr(keys, k) is not None}
-    if "s" in params:
-        s = params["s"]
-        if len(s) != dim:
-            raise chk.error(("controller", "s"), f"must have {dim} coordinates, got {len(s)}")
-        if not any(c != 0.0 for c in s):
-            raise chk.error(("controller", "s"), "must not be the zero vector: s ∈ R²∖{0} (3.23)")
-        params["s"] = tuple(float(c) for c in s)
-    if "workspace_disk" in params:
-        disk = params["workspace_disk"]
-        if len(disk.center) != dim:
-            raise chk.error(
-                ("controller", "workspace_disk", "center"),
-                f"must have {dim} coordinates, got {len(disk.center)}",
+    kinds = {k.name: k.kind for k in controller_keys(ctype)}
+    for key in sorted(params):
+        if kinds[key] == "vector":
+            v = params[key]
+            if len(v) != dim:
+                raise chk.error(("controller", key), f"must have {dim} coordinates, got {len(v)}")
+            if key == "s" and not any(c != 0.0 for c in v):
+                raise chk.error(
+                    ("controller", "s"), "must not be the zero vector: s ∈ R²∖{0} (3.23)"
+                )
+            params[key] = tuple(float(c) for c in v)
+        elif kinds[key] == "disk":
+            disk = params[key]
+            if len(disk.center) != dim:
+                raise chk.error(
+                    ("controller", key, "center"),
+                    f"must have {dim} coordinates, got {len(disk.center)}",
+                )
+            params[key] = FrozenMapping(
+                {"center": tuple(float(c) for c in disk.center), "radius": float(disk.radius)}
             )
-        params["workspace_disk"] = FrozenMapping(
-            {"center": tuple(float(c) for c in disk.center), "radius": float(disk.radius)}
-        )
     return params
 
 
-def _points_to_target_frame(params: Mapping[str, Any], target: tuple[float, ...]) -> dict[str, Any]:
-    """The :data:`POINT_KEYS` of the controller moved by −target, like the world."""
+def _points_to_target_frame(
+    ctype: str, params: Mapping[str, Any], target: tuple[float, ...]
+) -> dict[str, Any]:
+    """The point keys of the controller (kind ``disk``) moved by −target, like the world."""
     out = dict(params)
-    for key in POINT_KEYS & set(out):
+    for key in _point_keys(ctype) & set(out):
         v = out[key]
         center = tuple(a - b for a, b in zip(v["center"], target, strict=True))
         out[key] = FrozenMapping({**v, "center": center})
@@ -1304,24 +1273,10 @@ MAX_JUMPS = 1_000_000_000
 MAX_SEED = 2**63 - 1
 """``sensing.seed``."""
 
-LENGTH_KEYS = frozenset(
-    {
-        "safety_margin",
-        "gamma",
-        "gamma_s",
-        "gamma_a",
-        "alpha",
-        "beta",
-        "epsilon",
-        "delta",
-        "rho0",
-        "sensing_range",
-    }
-)
-"""Controller keys that are lengths (metres)."""
-
-RATE_KEYS = frozenset({"kappa", "kappa_s", "kappa_r", "k_att", "gain"})
-"""Controller keys that are gains of a velocity law u = −κx (1/s): κ·dt ≤ 1."""
+def _keys_of_unit(ctype: str, unit: Unit) -> frozenset[str]:
+    """The controller keys of ``ctype`` in ``unit``: lengths (metres) are held to the
+    world's scale, gains of a velocity law u = −κx (1/s) to κ·dt ≤ 1."""
+    return keys_with_unit(controller_keys(ctype), unit)
 
 
 def _shape_box(kind: str, spec: Any) -> list[list[float]]:
@@ -1459,8 +1414,9 @@ def _magnitudes(doc: ScenarioFile, params: Mapping[str, Any], chk: _Checker) -> 
         lengths.append((("robot", "radius"), doc.robot.radius))
     if doc.controller.safety_margin is not None:
         lengths.append((("controller", "safety_margin"), doc.controller.safety_margin))
+    length_keys = _keys_of_unit(doc.controller.type, "m")
     for key, v in params.items():
-        if key in LENGTH_KEYS and isinstance(v, float):
+        if key in length_keys and isinstance(v, float):
             lengths.append((("controller", key), v))
         if key == "workspace_disk":
             lengths.append((("controller", key, "radius"), float(v["radius"])))
@@ -1503,10 +1459,8 @@ def _work(
             f"{MAX_STEPS:,} per run: raise dt to at least {sim.t_max / MAX_STEPS:.3g} or "
             "lower t_max",
         )
-    for key in sorted(RATE_KEYS & set(params)):
+    for key in sorted(_keys_of_unit(doc.controller.type, "1/s") & set(params)):
         v = params[key]
-        if doc.controller.type == "navigation_function" and key == "kappa":
-            continue  # the exponent κ of (1.1), not a rate
         if isinstance(v, float) and v * sim.dt > 1.0:
             raise chk.error(
                 ("controller", key),
@@ -2032,7 +1986,7 @@ def _scenario(
     # -- end 3D lidar ---------------------------------------------------------------------
     target = tuple(float(c) for c in doc.target) if doc.target is not None else (0.0,) * dim
     world = _world(doc, target, chk)
-    controller_params = _points_to_target_frame(controller_params, target)
+    controller_params = _points_to_target_frame(doc.controller.type, controller_params, target)
     if doc.robot.start is not None:
         start_keys: list[tuple[str | int, ...]] = [("robot", "start")]
     else:
@@ -2091,10 +2045,10 @@ def _unicycle(doc: ScenarioFile, chk: _Checker) -> Any:
     robot = doc.robot
     if robot.model != "unicycle":
         return None
-    if doc.controller.type not in UNICYCLE_CONTROLLERS:
+    if doc.controller.type not in unicycle_controllers():
         raise chk.error(
             ("robot", "model"),
-            f"model: unicycle runs with controller.type {' or '.join(UNICYCLE_CONTROLLERS)} "
+            f"model: unicycle runs with controller.type {' or '.join(unicycle_controllers())} "
             f"(the 2D hybrid controllers, §4.7.1), not {doc.controller.type}",
         )
     from hybridnav.control.unicycle import UnicycleParams

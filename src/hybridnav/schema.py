@@ -3,7 +3,8 @@
 ``hybridnav schema`` prints it (INTERFACE.md).  It is derived, not written: the document's
 keys come from :class:`~hybridnav.scenario.ScenarioFile` and its parts, and the
 ``controller`` mapping is one alternative per controller type, each with the keys of that
-type's key model (:data:`~hybridnav.scenario.CONTROLLER_KEY_MODELS`).  A shape item
+type's key model (:func:`~hybridnav.scenario.controller_key_model`, generated from the
+family's declared keys).  A shape item
 (``obstacles[i]``, ``workspace``) holds exactly one shape key.
 
 The schema says what a file may contain key by key; the loader's rules between keys (the
@@ -16,7 +17,12 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from hybridnav.scenario import CONTROLLER_KEY_MODELS, ControllerModel, ScenarioFile
+from hybridnav.scenario import (
+    ControllerModel,
+    ScenarioFile,
+    controller_key_model,
+    controller_types,
+)
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -34,7 +40,7 @@ def _without_null(prop: dict[str, Any]) -> dict[str, Any]:
 
 def _controller_alternative(ctype: str, defs: dict[str, Any]) -> dict[str, Any]:
     """The ``controller`` mapping of one type: ``type`` fixed, its own keys, nothing else."""
-    keys = CONTROLLER_KEY_MODELS[ctype].model_json_schema(ref_template="#/$defs/{model}")
+    keys = controller_key_model(ctype).model_json_schema(ref_template="#/$defs/{model}")
     defs.update(keys.pop("$defs", {}))
     common = ControllerModel.model_json_schema()["properties"]
     props = {
@@ -60,13 +66,13 @@ def scenario_schema() -> dict[str, Any]:
         shape["properties"] = {k: _without_null(v) for k, v in shape["properties"].items()}
         shape["minProperties"] = 1
         shape["maxProperties"] = 1
-    alternatives = [_controller_alternative(t, defs) for t in sorted(CONTROLLER_KEY_MODELS)]
+    alternatives = [_controller_alternative(t, defs) for t in sorted(controller_types())]
     defs["ControllerModel"] = {
         "title": "controller",
         "description": ControllerModel.__doc__ or "",
         "type": "object",
         "required": ["type"],
-        "properties": {"type": {"enum": sorted(CONTROLLER_KEY_MODELS)}},
+        "properties": {"type": {"enum": sorted(controller_types())}},
         "oneOf": alternatives,
     }
     return {

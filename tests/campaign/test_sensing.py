@@ -175,8 +175,8 @@ def test_a_lidar_run_drops_beams_and_is_reproducible() -> None:
         assert perception_for(scn, params, 0).lidar.dropout == dropout
         return run_as_scenario(scn)
 
-    with_drops = first_run(0.3)
-    assert np.array_equal(with_drops.arc.x, first_run(0.3).arc.x)
+    with_drops = first_run(0.1)
+    assert np.array_equal(with_drops.arc.x, first_run(0.1).arc.x)
     assert not np.array_equal(with_drops.arc.x, first_run(0.0).arc.x)
 
 

@@ -439,7 +439,7 @@ def _controllers(
     doc: CampaignFile, groups: tuple[WorldGroup, ...], chk: _Checker
 ) -> tuple[ControllerEntry, ...]:
     from hybridnav.control.registry import FAMILY_NAMES, family
-    from hybridnav.scenario import CONTROLLER_KEY_MODELS, CONTROLLER_TYPES
+    from hybridnav.scenario import controller_key_model
 
     available = tuple(sorted(FAMILY_NAMES))
     out: list[ControllerEntry] = []
@@ -447,14 +447,7 @@ def _controllers(
     for i, c in enumerate(doc.controllers):
         loc: tuple[str | int, ...] = ("controllers", i)
         if c.type not in FAMILY_NAMES:
-            if c.type in CONTROLLER_TYPES:
-                rule = (
-                    f"controller type {c.type!r} is not available in this version "
-                    f"(available: {', '.join(available)})"
-                )
-            else:
-                rule = _unknown("controller type", c.type, available)
-            raise chk.error((*loc, "type"), rule)
+            raise chk.error((*loc, "type"), _unknown("controller type", c.type, available))
         fam = family(c.type)
         name = c.name if c.name is not None else c.type
         if name in seen:
@@ -465,7 +458,7 @@ def _controllers(
                 "give each a distinct name",
             )
         seen[name] = i
-        keys_model = CONTROLLER_KEY_MODELS.get(c.type)
+        keys_model = controller_key_model(c.type)
         if keys_model is not None:
             try:
                 keys_model.model_validate(c.params)
@@ -546,7 +539,7 @@ def _robot_model(
 ) -> tuple[float | str | None, Any]:
     """The unicycle's heading rule and :class:`UnicycleParams` (None for the single
     integrator), with the robot keys checked against the model."""
-    from hybridnav.scenario import UNICYCLE_CONTROLLERS
+    from hybridnav.scenario import unicycle_controllers
 
     robot = doc.robot
     if robot.model != "unicycle":
@@ -557,10 +550,10 @@ def _robot_model(
                 )
         return None, None
     for i, c in enumerate(controllers):
-        if c.type not in UNICYCLE_CONTROLLERS:
+        if c.type not in unicycle_controllers():
             raise chk.error(
                 ("controllers", i, "type"),
-                f"model: unicycle runs with {' or '.join(UNICYCLE_CONTROLLERS)} "
+                f"model: unicycle runs with {' or '.join(unicycle_controllers())} "
                 f"(the 2D hybrid controllers, §4.7.1), not {c.type}",
             )
     from hybridnav.control.unicycle import UnicycleParams

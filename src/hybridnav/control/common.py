@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from hybridnav.control.keys import Key
 from hybridnav.errors import ParameterError
 from hybridnav.perception.base import Observation
 from hybridnav.world import World, obstacle_label
@@ -33,6 +34,27 @@ def finite_positive(key: str, value: Any) -> float:
 
 DEFAULT_MAX_JUMPS = 10_000
 """A run with more jumps than this ends with status ``zeno``."""
+
+DWELL_TIME = Key(
+    "dwell_time",
+    "τ (Remark 3.2)",
+    "nonnegative",
+    default="one integration step",
+    rule="≥ 0",
+    meaning="the least time between two jumps",
+    unit="s",
+)
+"""``dwell_time``, a key of every hybrid family."""
+
+MAX_JUMPS = Key(
+    "max_jumps",
+    "",
+    "count",
+    default=f"{DEFAULT_MAX_JUMPS}",
+    rule="an integer ≥ 1. A run with more jumps than this ends with status `zeno`",
+    meaning="the bound on jumps that makes every run end",
+)
+"""``max_jumps``, a key of every hybrid family."""
 
 
 def jump_settings(overrides: Mapping[str, Any]) -> tuple[float | None, int]:

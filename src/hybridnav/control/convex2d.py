@@ -26,7 +26,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.control.common import (
+    DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
+    MAX_JUMPS,
     band_keeping_vector,
     check_separation,
     default_gamma,
@@ -35,6 +37,7 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import SolverConfig
 from hybridnav.perception.base import Observation, Perception2D
@@ -402,21 +405,89 @@ def solver_config(params: Convex2DParams, t_max: float, dt: float) -> SolverConf
 # -- parameters from the world: the thesis's rules ----------------------------------------
 
 
-CONTROLLER_KEYS = frozenset(
-    {
-        "safety_margin",
-        "gamma",
-        "gamma_s",
-        "gamma_a",
-        "kappa",
-        "s",
-        "dwell_time",
-        "max_jumps",
-        "online_gammas",
-        "p",
-    }
+KEYS = check_unique(
+    "hybrid_convex_2d",
+    (
+        Key(
+            "safety_margin",
+            "rs",
+            "positive",
+            default="min(0.1, r̄s/5)",
+            rule="0 < rs < r̄s (3.1)",
+            meaning="the margin kept beyond the robot's radius: ra = r + rs",
+            unit="m",
+        ),
+        Key(
+            "gamma",
+            "γ",
+            "positive",
+            default="min((r̄s − rs)/2, max(2ra, 0.5))",
+            rule="0 < γ < r̄s − rs",
+            meaning="the width of the band round D_ra(O_i) where avoidance may run (§3.3.2)",
+            unit="m",
+        ),
+        Key(
+            "gamma_s",
+            "γs",
+            "positive",
+            default="γ/2",
+            rule="0 < γs < γ",
+            meaning="the landing layer: move-to-target jumps to avoidance within ra + γs",
+            unit="m",
+        ),
+        Key(
+            "gamma_a",
+            "γa",
+            "positive",
+            default="γs/2",
+            rule="0 < γa < γs",
+            meaning="the inner layer: at ϱ = γa avoidance is purely tangent (3.4a)",
+            unit="m",
+        ),
+        Key(
+            "kappa",
+            "κ",
+            "positive",
+            default="0.2",
+            rule="κ > 0",
+            meaning="the gain of u = −κx and of the rotational vector",
+            unit="1/s",
+        ),
+        Key(
+            "s",
+            "s (3.23)",
+            "vector",
+            default="per start: s = ν₋₁(x(0)/‖x(0)‖), which puts x(0) on the half-line "
+            "L≥(0, ν₁(s)) (Algorithm 1)",
+            rule="a 2-vector, not `[0, 0]`",
+            meaning="the vector whose half-line fixes the direction M(x) of avoidance",
+        ),
+        DWELL_TIME,
+        MAX_JUMPS,
+        Key(
+            "online_gammas",
+            "Algorithm 1, steps 7–8",
+            "flag",
+            default="`true` with `sensing.type: lidar` and no noise, else `false`",
+            rule="`true`: land anywhere in the γ-band (Algorithm 2) and set γs = d − ra, "
+            "γa = p·γs at each switch. Refused with range noise: the layers must then be "
+            "fixed and wider than 2σ (§3.6)",
+            meaning="the layers set at each landing from the measured distance",
+        ),
+        Key(
+            "p",
+            "p (Algorithm 1)",
+            "positive",
+            default="0.5",
+            rule="0 < p < 1: γa = p·γs with `online_gammas`",
+            meaning="the fraction of γs that γa takes with on-line layers",
+        ),
+    ),
 )
-"""The scenario keys of ``type: hybrid_convex_2d`` (besides ``type``)."""
+"""The scenario keys of ``type: hybrid_convex_2d`` (besides ``type``), declared once."""
+
+CONTROLLER_KEYS = key_names(KEYS)
+"""Their names."""
 
 
 def check_world(world: World, radius: float) -> None:

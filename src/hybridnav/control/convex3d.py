@@ -49,7 +49,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.control.common import (
+    DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
+    MAX_JUMPS,
     check_separation,
     default_gamma,
     default_safety_margin,
@@ -57,6 +59,7 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.keys import Key, check_unique
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Sphere
 from hybridnav.hybrid.solver import SolverConfig
@@ -832,3 +835,79 @@ def sphere_check_report(
 ) -> dict[str, Any]:
     """:func:`check_report` for ``hybrid_sphere_3d``."""
     return _report(world, radius, safety_margin, overrides, starts, "hybrid_sphere_3d")
+
+
+# -- the scenario keys, declared once (hybridnav.control.keys) ------------------------------
+
+KEYS = check_unique(
+    "hybrid_convex_3d",
+    (
+        Key(
+            "safety_margin",
+            "rs",
+            "positive",
+            default="min(0.1, r̄s/5)",
+            rule="0 < rs < r̄s (5.2)",
+            meaning="the margin kept beyond the robot's radius: ra = r + rs",
+            unit="m",
+        ),
+        Key(
+            "gamma",
+            "γ",
+            "positive",
+            default="as in chapter 3",
+            rule="0 < γ < r̄s − rs",
+            meaning="the width of the band round D_ra(O_i) where avoidance may run (5.8)",
+            unit="m",
+        ),
+        Key(
+            "gamma_s",
+            "γs",
+            "positive",
+            default="γ/2",
+            rule="0 < γs < γ",
+            meaning="the landing layer (5.12)",
+            unit="m",
+        ),
+        Key(
+            "gamma_a",
+            "γa",
+            "positive",
+            default="γs/2",
+            rule="0 < γa < γs",
+            meaning="the inner layer (5.15)",
+            unit="m",
+        ),
+        Key(
+            "epsilon",
+            "ε (5.16)",
+            "positive",
+            default="γs/2",
+            rule="0 < ε ≤ γs/2 (SPEC §3)",
+            meaning="the progress ‖h‖ − ‖x‖ required to leave avoidance",
+            unit="m",
+        ),
+        Key(
+            "kappa_s",
+            "κs (5.5a)",
+            "positive",
+            default="0.5",
+            rule="> 0",
+            meaning="the gain of the stabilising part of u",
+            unit="1/s",
+        ),
+        Key(
+            "kappa_r",
+            "κr (5.5a)",
+            "positive",
+            default="0.5",
+            rule="> 0",
+            meaning="the gain of the rotational part of u",
+            unit="1/s",
+        ),
+        DWELL_TIME,
+        MAX_JUMPS,
+    ),
+)
+"""The scenario keys of ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d`` (besides
+``type``), declared once."""

@@ -60,11 +60,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.control.common import (
+    DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
+    MAX_JUMPS,
     band_keeping_vector,
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.keys import Key, check_unique
 from hybridnav.errors import ParameterError
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.hybrid.solver import SolverConfig
@@ -726,3 +729,127 @@ def check_report(
             "band_exit": p.band_exit,
         },
     }
+
+
+# -- the scenario keys, declared once (hybridnav.control.keys) ------------------------------
+
+KEYS = check_unique(
+    "hybrid_nonconvex_2d",
+    (
+        Key(
+            "alpha",
+            "α (4.4)",
+            "positive",
+            default="**required**",
+            rule="ra < α, and α admissible (Assumptions 4.1–4.2, Lemma 4.3)",
+            meaning="the radius of the closing that reshapes the obstacles, M(O_W, α)",
+            unit="m",
+        ),
+        Key(
+            "safety_margin",
+            "rs",
+            "positive",
+            default=f"{DEFAULT_SAFETY_MARGIN}",
+            rule="> 0",
+            meaning="the margin kept beyond the robot's radius: ra = r + rs",
+            unit="m",
+        ),
+        Key(
+            "gamma",
+            "γ",
+            "positive",
+            default="(α − ra)/2",
+            rule="0 < γ < α − ra",
+            meaning="the width of the band round D_ra(O^M) where avoidance may run",
+            unit="m",
+        ),
+        Key(
+            "gamma_s",
+            "γs",
+            "positive",
+            default="γ/2, or β − ra when `beta` is given",
+            rule="0 < γs < γ",
+            meaning="the landing layer",
+            unit="m",
+        ),
+        Key(
+            "beta",
+            "β (Algorithm 4)",
+            "positive",
+            default="none",
+            rule="ra < β < ra + γ; sets γs = β − ra (give `beta` or `gamma_s`, not both)",
+            meaning="the landing distance of Algorithm 4",
+            unit="m",
+        ),
+        Key(
+            "epsilon",
+            "ε (4.22)",
+            "positive",
+            default="ε_h/2",
+            rule="0 < ε ≤ ε_h, ε_h = √(d₀² − ra²) − (d₀ − ra) (4.23), d₀ = d(0, O^M_W)",
+            meaning="the decrease of ‖h‖ required between hit points",
+            unit="m",
+        ),
+        Key(
+            "delta",
+            "δ (4.21)",
+            "positive",
+            default="(d₀ − ra)/2",
+            rule="0 < δ < d₀ − ra",
+            meaning="the ball B_δ(0) that ends avoidance near the target",
+            unit="m",
+        ),
+        Key(
+            "kappa_s",
+            "κs (4.10a)",
+            "positive",
+            default="0.5",
+            rule="> 0",
+            meaning="the gain of the stabilising part of u",
+            unit="1/s",
+        ),
+        Key(
+            "kappa_r",
+            "κr (4.10a)",
+            "positive",
+            default="2",
+            rule="> 0",
+            meaning="the gain of the rotational part of u",
+            unit="1/s",
+        ),
+        Key(
+            "direction",
+            "m after a landing (4.27)",
+            "choice",
+            default="1 (clockwise)",
+            rule="1 or −1, kept for the whole run (Remark 4.5)",
+            meaning="the direction of motion round every obstacle",
+            choices=(1, -1),
+        ),
+        Key(
+            "require_assumption_4_2",
+            "Assumption 4.2",
+            "flag",
+            default="`true` with `sensing.type: map`, `false` with `lidar`",
+            rule="an **addition**. `false` accepts a world where Assumption 4.2 alone fails: "
+            "from a LiDAR the virtual ring of §4.6.2 keeps the projection unique (Fig. 4.19). "
+            "Map-based runs need it (Lemma 4.1)",
+            meaning="whether the loader refuses a world where Assumption 4.2 fails",
+        ),
+        Key(
+            "band_exit",
+            "the first set of J_m (4.21)",
+            "choice",
+            default="`gamma` with `sensing.type: map`, `alpha` with `lidar`",
+            rule="an **addition**. `gamma`: avoidance ends when d(x, O^M) ≥ ra + γ (4.21); "
+            "`alpha`: when d ≥ ra + α, Algorithm 4 (line 26), so that one noisy or dropped "
+            "range beyond ra + γ does not end avoidance without the ε progress (the band "
+            "keeping steers the robot back)",
+            meaning="where avoidance ends by leaving the band",
+            choices=("gamma", "alpha"),
+        ),
+        DWELL_TIME,
+        MAX_JUMPS,
+    ),
+)
+"""The scenario keys of ``type: hybrid_nonconvex_2d`` (besides ``type``), declared once."""

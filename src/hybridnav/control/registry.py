@@ -8,10 +8,12 @@ it.  Later chapters add their families here; nothing else dispatches on the type
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from hybridnav.control.keys import Key
 from hybridnav.hybrid.solver import SolverConfig
 
 
@@ -49,6 +51,14 @@ class ControllerFamily:
     map_perception: Callable[[Any, Any], Any] | None = None
     """(world, params) -> the map-based perception the controller reads; None: the
     world's exact map (chapter 4 reads the reshaped map M(O_W, α) instead)."""
+    keys: tuple[Key, ...] = ()
+    """The scenario keys of the type (``controller.<key>``, ``safety_margin`` included),
+    declared once in the family's module: the loader's key model, the JSON schema,
+    ``hybridnav info`` and the docs' key tables come from them."""
+    unicycle: bool = False
+    """Whether a ``model: unicycle`` robot can run the controller (§4.7.1)."""
+    summary: str = ""
+    """One line for ``hybridnav info``: the chapter and what the controller does."""
 
     def overrides_for(
         self, given: Mapping[str, Any], sensing_type: str, noise_std: float = 0.0
@@ -71,6 +81,9 @@ def _convex2d() -> ControllerFamily:
         sampled_data_check=convex2d.sampled_data_check,
         sensing_defaults=convex2d.sensing_defaults,
         noise_check=convex2d.noise_check,
+        keys=convex2d.KEYS,
+        unicycle=True,
+        summary="chapter 3: convex obstacles in the plane (Algorithms 1–2)",
     )
 
 
@@ -85,6 +98,8 @@ def _convex3d() -> ControllerFamily:
         make_controller=convex3d.HybridConvex3D,
         solver_config=convex3d.solver_config,
         sampled_data_check=convex3d.sampled_data_check,
+        keys=convex3d.KEYS,
+        summary="chapter 5: convex obstacles in space (Algorithm 5)",
     )
 
 
@@ -99,6 +114,8 @@ def _sphere3d() -> ControllerFamily:
         make_controller=convex3d.HybridSphere3D,
         solver_config=convex3d.solver_config,
         sampled_data_check=convex3d.sampled_data_check,
+        keys=convex3d.KEYS,
+        summary="chapter 5.5: sphere worlds, the law v_s = R(a)P(a)xπ",
     )
 
 
@@ -124,6 +141,9 @@ def _nonconvex2d() -> ControllerFamily:
         scan_perception=nonconvex2d.scan_perception,
         sensing_check=nonconvex2d.sensing_check,
         map_perception=_reshaped_map,
+        keys=nonconvex2d.KEYS,
+        unicycle=True,
+        summary="chapter 4: non-convex obstacles in the plane, reshaped (Algorithms 3–4)",
     )
 
 
@@ -144,6 +164,8 @@ def _apf() -> ControllerFamily:
         scan_perception=b.scan_obstacles,
         sensing_check=b.apf_sensing_check,
         map_perception=b.map_obstacles,
+        keys=b.APF,
+        summary="baseline: Khatib's artificial potential field (SPEC §4)",
     )
 
 
@@ -160,6 +182,8 @@ def _navigation_function() -> ControllerFamily:
         sampled_data_check=b.nf_sampled_data_check,
         sensing_check=b.nf_sensing_check,
         map_perception=b.no_observation,
+        keys=b.NAVIGATION_FUNCTION,
+        summary="baseline: the Koditschek–Rimon navigation function (1.1) (SPEC §4)",
     )
 
 
@@ -177,6 +201,8 @@ def _separating_hyperplane() -> ControllerFamily:
         scan_perception=b.scan_obstacles,
         sensing_check=b.sh_sensing_check,
         map_perception=b.map_obstacles,
+        keys=b.SEPARATING_HYPERPLANE,
+        summary="baseline: Arslan–Koditschek separating hyperplanes (SPEC §4)",
     )
 
 
@@ -197,6 +223,7 @@ FAMILY_NAMES = frozenset(_FACTORIES)
 """The controller types this version can run."""
 
 
+@functools.cache
 def family(name: str) -> ControllerFamily:
     """The family of a controller type; KeyError for a type this version cannot run."""
     return _FACTORIES[name]()

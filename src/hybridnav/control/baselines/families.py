@@ -36,6 +36,7 @@ from hybridnav.control.baselines.apf import ArtificialPotentialField
 from hybridnav.control.baselines.navigation_function import NavigationFunction
 from hybridnav.control.baselines.separating_hyperplane import SeparatingHyperplane
 from hybridnav.control.common import finite_positive
+from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import DEFAULT_STALL_DISTANCE, SolverConfig
 from hybridnav.perception.obstacles2d import MapObstacles, ScanObstacles
@@ -70,12 +71,115 @@ suffices in the thesis's Fig. 1.2, while in the shipped ``fig1-3-nf`` world (5 d
 disk) κ ≤ 6 leaves spurious minima and κ = 8 none (measured).  10 is above both; a κ too
 small for a world shows as runs that end ``stalled`` at a spurious minimum."""
 
-APF_KEYS = frozenset({"safety_margin", "k_att", "k_rep", "rho0"})
-"""The scenario keys of ``type: apf`` (besides ``type``)."""
-NF_KEYS = frozenset({"safety_margin", "kappa", "gain", "workspace_disk"})
-"""The scenario keys of ``type: navigation_function``."""
-SH_KEYS = frozenset({"safety_margin", "gain", "sensing_range"})
-"""The scenario keys of ``type: separating_hyperplane``."""
+_SAFETY_MARGIN = Key(
+    "safety_margin",
+    "rs",
+    "positive",
+    default=f"{DEFAULT_SAFETY_MARGIN}",
+    rule="> 0; the start in W_ra, ra = r + rs",
+    meaning="the margin kept beyond the robot's radius: ra = r + rs",
+    unit="m",
+)
+
+APF = check_unique(
+    "apf",
+    (
+        _SAFETY_MARGIN,
+        Key(
+            "k_att",
+            "attraction gain, U_att = ½ k_att‖x‖²",
+            "positive",
+            default=f"{DEFAULT_GAIN} (the thesis's κ)",
+            rule="> 0",
+            meaning="the gain of the attraction to the target",
+            unit="1/s",
+        ),
+        Key(
+            "k_rep",
+            "repulsion gain, U_rep = ½ k_rep(1/ρ − 1/ρ0)², ρ = d − ra",
+            "positive",
+            default="k_att·max(‖x(0)‖, 1)·ρ0³/4",
+            rule="> 0",
+            meaning="the gain of the repulsion from the obstacles",
+        ),
+        Key(
+            "rho0",
+            "influence distance ρ0 beyond ra",
+            "positive",
+            default="max(2ra, 0.5)",
+            rule="> 0; with a LiDAR, Rs > ra + ρ0",
+            meaning="the distance beyond ra within which an obstacle repels",
+            unit="m",
+        ),
+    ),
+)
+"""The scenario keys of ``type: apf`` (besides ``type``), declared once."""
+
+NAVIGATION_FUNCTION = check_unique(
+    "navigation_function",
+    (
+        _SAFETY_MARGIN,
+        Key(
+            "kappa",
+            "κ of Koditschek–Rimon (1.1)",
+            "positive",
+            default=f"{DEFAULT_NF_KAPPA:g}",
+            rule="> 0; too small a κ leaves spurious minima (`fig1-3-nf-small-kappa`)",
+            meaning="the exponent that makes φ a navigation function for a large enough κ",
+        ),
+        Key(
+            "gain",
+            "k of u = −k∇φ",
+            "positive",
+            default="speed 0.2‖x(0)‖ at the start",
+            rule="> 0",
+            meaning="the gain of the gradient descent",
+            unit="1/s",
+        ),
+        Key(
+            "workspace_disk",
+            "the outer boundary B(c0, r0) of the sphere world",
+            "disk",
+            default="none (β0 = 1, the plane)",
+            rule="`{center: [x, y], radius: R}`, R > ra, in the file's frame",
+            meaning="the disk the sphere world lies in",
+        ),
+    ),
+)
+"""The scenario keys of ``type: navigation_function``, declared once."""
+
+SEPARATING_HYPERPLANE = check_unique(
+    "separating_hyperplane",
+    (
+        _SAFETY_MARGIN,
+        Key(
+            "gain",
+            "k of u = −k(x − Π(0, LF(x)))",
+            "positive",
+            default=f"{DEFAULT_GAIN}",
+            rule="> 0",
+            meaning="the gain towards the projection of the target on the local free space",
+            unit="1/s",
+        ),
+        Key(
+            "sensing_range",
+            "Rs of the local free space LF(x)",
+            "positive",
+            default="none (every obstacle); a LiDAR's range bounds it",
+            rule="> ra",
+            meaning="the range within which obstacles bound the local free space",
+            unit="m",
+        ),
+    ),
+)
+"""The scenario keys of ``type: separating_hyperplane``, declared once."""
+
+APF_KEYS = key_names(APF)
+"""The names of the keys of ``type: apf``."""
+NF_KEYS = key_names(NAVIGATION_FUNCTION)
+"""The names of the keys of ``type: navigation_function``."""
+SH_KEYS = key_names(SEPARATING_HYPERPLANE)
+"""The names of the keys of ``type: separating_hyperplane``."""
 
 
 # -- the parameters ----------------------------------------------------------------------
