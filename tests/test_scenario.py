@@ -562,6 +562,7 @@ def test_dotted_round_trip(loc: list[str | int]) -> None:
 
 def test_every_schema_key_is_documented() -> None:
     from hybridnav import scenario as mod
+    from hybridnav.control.registry import BUILT_IN
 
     doc = (Path(__file__).parents[1] / "docs" / "scenario-format.md").read_text(encoding="utf-8")
     models: list[type[BaseModel]] = [
@@ -576,14 +577,14 @@ def test_every_schema_key_is_documented() -> None:
         mod.EllipsoidModel,
         mod.PolytopeModel,
         mod.ControllerModel,
-        *(mod.controller_key_model(t) for t in mod.controller_types()),
+        *(mod.controller_key_model(t) for t in BUILT_IN),  # a plug-in documents its own
         mod.SensingModel,
         mod.SimulationModel,
     ]
     for model in models:
         for key in model.model_fields:
             assert f"`{key}`" in doc or f"{key}:" in doc, f"{model.__name__}.{key}"
-    for ctype in mod.controller_types():
+    for ctype in BUILT_IN:
         assert f"`{ctype}`" in doc
 
 

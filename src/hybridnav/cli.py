@@ -440,7 +440,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
 def _info(name: str | None) -> dict[str, Any]:
     """What ``hybridnav info [CONTROLLER]`` says, from the families' declarations."""
     from hybridnav.control.keys import info_row
-    from hybridnav.control.registry import FAMILY_NAMES, family
+    from hybridnav.control.registry import family, family_names
 
     if name is None:
         return {
@@ -451,16 +451,16 @@ def _info(name: str | None) -> dict[str, Any]:
                     "unicycle": family(n).unicycle,
                     "summary": family(n).summary,
                 }
-                for n in sorted(FAMILY_NAMES)
+                for n in sorted(family_names())
             ]
         }
-    if name not in FAMILY_NAMES:
+    if name not in family_names():
         import difflib
 
-        near = difflib.get_close_matches(name, sorted(FAMILY_NAMES), n=1)
+        near = difflib.get_close_matches(name, sorted(family_names()), n=1)
         hint = f"; did you mean {near[0]!r}?" if near else ""
         raise HybridnavError(
-            f"unknown controller type {name!r}{hint} (known: {', '.join(sorted(FAMILY_NAMES))})"
+            f"unknown controller type {name!r}{hint} (known: {', '.join(sorted(family_names()))})"
         )
     fam = family(name)
     return {

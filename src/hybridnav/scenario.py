@@ -51,7 +51,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
 from hybridnav.control.keys import SAFETY_MARGIN, Key, Unit, keys_with_unit
-from hybridnav.control.registry import FAMILY_NAMES, family
+from hybridnav.control.registry import family, family_names
 from hybridnav.errors import ParameterError, ScenarioError
 
 if TYPE_CHECKING:  # the world (and geometry, numba) is imported only when a file is built
@@ -287,7 +287,7 @@ def _keys_model(ctype: str, keys: Sequence[Key]) -> type[_Model]:
 @functools.cache
 def controller_types() -> Mapping[str, int]:
     """Every controller type this version runs, with its dimension (from its family)."""
-    return types.MappingProxyType({n: family(n).dimension for n in sorted(FAMILY_NAMES)})
+    return types.MappingProxyType({n: family(n).dimension for n in sorted(family_names())})
 
 
 @functools.cache
@@ -303,7 +303,7 @@ def controller_keys(ctype: str) -> tuple[Key, ...]:
 
 def unicycle_controllers() -> tuple[str, ...]:
     """The controller types a ``model: unicycle`` robot can run (§4.7.1)."""
-    return tuple(n for n in sorted(FAMILY_NAMES) if family(n).unicycle)
+    return tuple(n for n in sorted(family_names()) if family(n).unicycle)
 
 
 def _point_keys(ctype: str) -> frozenset[str]:
@@ -1053,12 +1053,13 @@ def _dimension(doc: ScenarioFile, chk: _Checker) -> int:
 def _controller(doc: ScenarioFile, dim: int, chk: _Checker) -> dict[str, Any]:
     """The controller's type-specific keys, checked against its type."""
     ctype = doc.controller.type
-    known = controller_types()
+    known = family_names()
     if ctype not in known:
         raise chk.error(
-            ("controller", "type"), _unknown_key_rule(ctype, list(known), "controller type")
+            ("controller", "type"),
+            _unknown_key_rule(ctype, sorted(known), "controller type"),
         )
-    cdim = known[ctype]
+    cdim = family(ctype).dimension
     if cdim != dim:
         raise chk.error(
             ("controller", "type"), f"{ctype} is a {cdim}D controller but the scenario is {dim}D"

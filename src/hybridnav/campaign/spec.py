@@ -438,15 +438,15 @@ def _groups(doc: CampaignFile, radius: float, chk: _Checker) -> tuple[WorldGroup
 def _controllers(
     doc: CampaignFile, groups: tuple[WorldGroup, ...], chk: _Checker
 ) -> tuple[ControllerEntry, ...]:
-    from hybridnav.control.registry import FAMILY_NAMES, family
+    from hybridnav.control.registry import family, family_names
     from hybridnav.scenario import controller_key_model
 
-    available = tuple(sorted(FAMILY_NAMES))
+    available = tuple(sorted(family_names()))
     out: list[ControllerEntry] = []
     seen: dict[str, int] = {}
     for i, c in enumerate(doc.controllers):
         loc: tuple[str | int, ...] = ("controllers", i)
-        if c.type not in FAMILY_NAMES:
+        if c.type not in family_names():
             raise chk.error((*loc, "type"), _unknown("controller type", c.type, available))
         fam = family(c.type)
         name = c.name if c.name is not None else c.type

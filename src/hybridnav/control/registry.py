@@ -1,19 +1,35 @@
-"""The controller families a scenario's ``controller.type`` names.
+"""The controller families a scenario's ``controller.type`` names, found as plug-ins.
 
 A family bundles what the runner, the scenario loader and ``hybridnav check`` need of one
-thesis controller: how to derive and check its parameters from the world for a start,
-what ``check`` reports, how to build the controller, and the solver settings that suit
-it.  Later chapters add their families here; nothing else dispatches on the type name.
+controller: its keys (declared once, :mod:`hybridnav.control.keys`), how to derive and
+check its parameters from the world for a start, what ``check`` reports, how to build the
+controller, and the solver settings that suit it.  Nothing else dispatches on the type
+name.
+
+Families are found through the entry-point group ``hybridnav.controllers``
+(INTERFACE.md): each entry point's name is a ``controller.type`` and its object a
+:class:`ControllerFamily` or a function without arguments returning one.  hybridnav's own
+families are declared in that group too (pyproject.toml), so every run goes through the
+mechanism a plug-in uses; a package adds a controller by declaring
+
+    [project.entry-points."hybridnav.controllers"]
+    my_controller = "my_package.my_module:family"
+
+A source tree run without being installed has no entry points; the built-in families are
+then taken from :data:`BUILT_IN` directly.
 """
 
 from __future__ import annotations
 
 import functools
+import types
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from importlib.metadata import EntryPoint, entry_points
 from typing import Any
 
 from hybridnav.control.keys import Key
+from hybridnav.errors import HybridnavError
 from hybridnav.hybrid.solver import SolverConfig
 
 
@@ -68,7 +84,7 @@ class ControllerFamily:
         return {**implied, **given}
 
 
-def _convex2d() -> ControllerFamily:
+def convex2d_family() -> ControllerFamily:
     from hybridnav.control import convex2d
 
     return ControllerFamily(
@@ -87,7 +103,7 @@ def _convex2d() -> ControllerFamily:
     )
 
 
-def _convex3d() -> ControllerFamily:
+def convex3d_family() -> ControllerFamily:
     from hybridnav.control import convex3d
 
     return ControllerFamily(
@@ -103,7 +119,7 @@ def _convex3d() -> ControllerFamily:
     )
 
 
-def _sphere3d() -> ControllerFamily:
+def sphere3d_family() -> ControllerFamily:
     from hybridnav.control import convex3d
 
     return ControllerFamily(
@@ -125,7 +141,7 @@ def _reshaped_map(world: Any, params: Any) -> Any:
     return ReshapedMapPerception(params.reshaped)
 
 
-def _nonconvex2d() -> ControllerFamily:
+def nonconvex2d_family() -> ControllerFamily:
     from hybridnav.control import nonconvex2d
 
     return ControllerFamily(
@@ -150,7 +166,7 @@ def _nonconvex2d() -> ControllerFamily:
 # -- the SPEC §4 baselines (control/baselines/families.py) ---------------------------------
 
 
-def _apf() -> ControllerFamily:
+def apf_family() -> ControllerFamily:
     from hybridnav.control.baselines import families as b
 
     return ControllerFamily(
@@ -169,7 +185,7 @@ def _apf() -> ControllerFamily:
     )
 
 
-def _navigation_function() -> ControllerFamily:
+def navigation_function_family() -> ControllerFamily:
     from hybridnav.control.baselines import families as b
 
     return ControllerFamily(
@@ -187,7 +203,7 @@ def _navigation_function() -> ControllerFamily:
     )
 
 
-def _separating_hyperplane() -> ControllerFamily:
+def separating_hyperplane_family() -> ControllerFamily:
     from hybridnav.control.baselines import families as b
 
     return ControllerFamily(
@@ -209,21 +225,90 @@ def _separating_hyperplane() -> ControllerFamily:
 # -- end baselines ---------------------------------------------------------------------------
 
 
-_FACTORIES: dict[str, Callable[[], ControllerFamily]] = {
-    "hybrid_convex_2d": _convex2d,
-    "hybrid_nonconvex_2d": _nonconvex2d,
-    "hybrid_convex_3d": _convex3d,
-    "hybrid_sphere_3d": _sphere3d,
-    "apf": _apf,
-    "navigation_function": _navigation_function,
-    "separating_hyperplane": _separating_hyperplane,
-}
+ENTRY_POINT_GROUP = "hybridnav.controllers"
+"""The entry-point group where controller families are found (INTERFACE.md)."""
 
-FAMILY_NAMES = frozenset(_FACTORIES)
-"""The controller types this version can run."""
+BUILT_IN: Mapping[str, Callable[[], ControllerFamily]] = types.MappingProxyType(
+    {
+        "hybrid_convex_2d": convex2d_family,
+        "hybrid_nonconvex_2d": nonconvex2d_family,
+        "hybrid_convex_3d": convex3d_family,
+        "hybrid_sphere_3d": sphere3d_family,
+        "apf": apf_family,
+        "navigation_function": navigation_function_family,
+        "separating_hyperplane": separating_hyperplane_family,
+    }
+)
+"""hybridnav's own families, as pyproject.toml declares them in :data:`ENTRY_POINT_GROUP`."""
+
+
+class PluginError(HybridnavError):
+    """A controller plug-in that does not provide a valid family."""
+
+
+@functools.cache
+def _entry_points() -> Mapping[str, EntryPoint]:
+    """The group's entry points by name (the built-ins' table where none is installed)."""
+    found: dict[str, EntryPoint] = {}
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        found.setdefault(ep.name, ep)
+    return types.MappingProxyType(found)
+
+
+def family_names() -> frozenset[str]:
+    """The controller types this installation can run: built in and plugged in."""
+    names = set(_entry_points())
+    if not names & set(BUILT_IN):  # a source tree that is not installed
+        names |= set(BUILT_IN)
+    return frozenset(names)
+
+
+def found_through_entry_points() -> frozenset[str]:
+    """The types whose family comes from an installed entry point."""
+    return frozenset(_entry_points())
+
+
+def _checked(name: str, obj: Any, where: str) -> ControllerFamily:
+    fam = obj() if callable(obj) and not isinstance(obj, ControllerFamily) else obj
+    if not isinstance(fam, ControllerFamily):
+        raise PluginError(
+            f"controller plug-in {name!r} ({where}) gives a {type(fam).__name__}, not a "
+            "hybridnav.control.registry.ControllerFamily"
+        )
+    if fam.name != name:
+        raise PluginError(
+            f"controller plug-in {name!r} ({where}) declares a family named {fam.name!r}; "
+            "the entry point's name and the family's must be the same"
+        )
+    if fam.dimension not in (2, 3):
+        raise PluginError(f"controller plug-in {name!r}: dimension must be 2 or 3")
+    if "safety_margin" not in {k.name for k in fam.keys}:
+        raise PluginError(
+            f"controller plug-in {name!r} ({where}) declares no safety_margin key: every "
+            "family declares its keys, rs among them (hybridnav.control.keys)"
+        )
+    return fam
 
 
 @functools.cache
 def family(name: str) -> ControllerFamily:
-    """The family of a controller type; KeyError for a type this version cannot run."""
-    return _FACTORIES[name]()
+    """The family of a controller type; KeyError for a type this installation cannot run."""
+    eps = _entry_points()
+    if name in eps:
+        ep = eps[name]
+        try:
+            obj = ep.load()
+        except Exception as e:  # a broken plug-in names itself
+            raise PluginError(
+                f"controller plug-in {name!r} ({ep.value}) could not be loaded: {e}"
+            ) from e
+        return _checked(name, obj, ep.value)
+    if name in BUILT_IN and not set(eps) & set(BUILT_IN):
+        return _checked(name, BUILT_IN[name], "built in")
+    raise KeyError(name)
+
+
+def __getattr__(attr: str) -> Any:
+    if attr == "FAMILY_NAMES":  # read lazily: finding the plug-ins reads the installed metadata
+        return family_names()
+    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")
