@@ -157,10 +157,11 @@ def case(kind: str, seed: int) -> tuple[dict[str, Any], Any]:
 
 def run_one(kind: str, seed: int, sigma: float, dropout: float) -> Outcome:
     """Load run ``seed`` of ``kind`` through the loader, then simulate it from the LiDAR."""
+    from hybridnav.assembly import smoothing_beams
     from hybridnav.control.registry import family
     from hybridnav.errors import ScenarioError
     from hybridnav.perception.scan2d import SimulatedScanPerception
-    from hybridnav.runner import run_family_start, run_unicycle_start, smoothing_beams
+    from hybridnav.runner import run_family_start, run_unicycle_start
     from hybridnav.scenario import parse_scenario
     from hybridnav.sensors.lidar2d import Lidar2D
 
@@ -180,7 +181,7 @@ def run_one(kind: str, seed: int, sigma: float, dropout: float) -> Outcome:
     lidar = Lidar2D(
         range=sens.range, resolution_deg=sens.resolution_deg, noise_std=sigma, dropout=dropout
     )
-    scan = fam.scan_perception(p, smoothing_beams(sens))  # type: ignore[misc]
+    scan = fam.scan_perception(p, smoothing_beams(sens.smoothing_beams, sens.noise_std))  # type: ignore[misc]
     per = SimulatedScanPerception(sc.world, lidar, scan, np.random.default_rng([seed, 1]))
     common: dict[str, Any] = {
         "t_max": sc.simulation.t_max,

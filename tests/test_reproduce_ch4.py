@@ -63,10 +63,10 @@ def test_fig4_19_crosses_the_gap_in_avoidance_with_the_ring_wedged() -> None:
     """
     import shapely
 
+    from hybridnav.assembly import perception_for
     from hybridnav.control.nonconvex2d import reshaped_world
     from hybridnav.perception.ring2d import RingScanPerception, ring_center
     from hybridnav.perception.scan2d import ScanPerception, SimulatedScanPerception
-    from hybridnav.runner import perception_for
 
     scenario = load_scenario("fig4-19")
     o1, o2 = (shapely.Polygon(o.vertices) for o in scenario.world.obstacles)

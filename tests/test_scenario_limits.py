@@ -417,7 +417,7 @@ def test_assumption_4_1_far_world() -> None:
 
 
 def test_dropout_key() -> None:
-    from hybridnav.runner import perception_for
+    from hybridnav.assembly import perception_for
 
     text = changed("fig3-8", set_in("sensing", "dropout", value=0.01))
     sc = parse_scenario(text)

@@ -323,6 +323,7 @@ def _as_scenario_error(e: ParameterError, label: str) -> ScenarioError:
 
 def _check_report(scenario: Scenario) -> dict[str, Any]:
     """What the scenario's controller derives from it (r̄, r̄s, ranges, values)."""
+    from hybridnav.assembly import controller_overrides
     from hybridnav.control.registry import family
 
     fam = family(scenario.controller_type)
@@ -330,9 +331,7 @@ def _check_report(scenario: Scenario) -> dict[str, Any]:
         scenario.world,
         scenario.radius,
         scenario.safety_margin,
-        fam.overrides_for(
-            scenario.controller_params, scenario.sensing.type, scenario.sensing.noise_std
-        ),
+        controller_overrides(scenario),
         scenario.starts_centered,
     )
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from hybridnav.assembly import controller_overrides
 from hybridnav.control.registry import family
 from hybridnav.errors import ParameterError
 from hybridnav.runner import ScenarioResult, run_scenario
@@ -48,10 +49,8 @@ def _accepts(scenario: Scenario, start: Sequence[float]) -> bool:
     if ws is not None and not ws.contains(x0):
         return False
     fam = family(scenario.controller_type)
-    overrides = fam.overrides_for(
-        scenario.controller_params, scenario.sensing.type, scenario.sensing.noise_std
-    )
     try:
+        overrides = controller_overrides(scenario)
         fam.params_for_start(scenario.world, scenario.radius, scenario.safety_margin, overrides, x0)
     except ParameterError:
         return False

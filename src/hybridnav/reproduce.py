@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from hybridnav.assembly import smoothing_beams
 from hybridnav.runner import ScenarioResult, run_scenario
 from hybridnav.scenario import Scenario, load_scenario
 
@@ -185,22 +186,15 @@ def _sensor_of(scenario: Scenario, result: ScenarioResult) -> tuple[Any, Any] | 
     """The LiDAR and the scan perception of a LiDAR scenario (for snapshots and frames)."""
     if scenario.sensing.type != "lidar" or not result.runs:
         return None
+    from hybridnav.assembly import lidar_2d
     from hybridnav.perception.scan2d import ScanPerception
-    from hybridnav.sensors.lidar2d import Lidar2D
 
     sens = scenario.sensing
-    assert sens.range is not None
-    lidar = Lidar2D(
-        range=sens.range,
-        resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
-        noise_std=sens.noise_std,
-        dropout=sens.dropout,
-    )
-    from hybridnav.runner import smoothing_beams
-
     p = result.runs[0].params
-    return lidar, ScanPerception(
-        p.r, p.rs, p.gamma, smoothing_beams=smoothing_beams(sens), noise_std=sens.noise_std
+    # the snapshots draw chapter 3's scan processing (the closest point of the scan)
+    return lidar_2d(sens), ScanPerception(
+        p.r, p.rs, p.gamma, smoothing_beams=smoothing_beams(sens.smoothing_beams, sens.noise_std),
+        noise_std=sens.noise_std,
     )
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from hybridnav.closed_loop import ClosedLoop
 from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, solver_config
-from hybridnav.control.registry import ControllerFamily, family
+from hybridnav.control.registry import ControllerFamily
 from hybridnav.hybrid.arc import HybridArc
 from hybridnav.hybrid.solver import (
     DEFAULT_MAX_WALL_TIME,
@@ -347,134 +347,44 @@ def _unicycle_arc(arc: HybridArc, sampled: bool) -> HybridArc:
     )
 
 
-def smoothing_beams(sensing: Any) -> int:
-    """The scan smoothing a sensing spec asks for: its ``smoothing_beams`` if given,
-    else 5 beams with range noise and none without (see ScanPerception.smoothing_beams)."""
-    given = getattr(sensing, "smoothing_beams", None)
-    if given is not None:
-        return int(given)
-    return 5 if sensing.noise_std > 0.0 else 1
-
-
-def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | None:
-    """The perception a scenario's ``sensing`` asks for, for the run of start ``index``.
-
-    ``map``: None (the runner uses the exact map).  ``lidar``: a simulated 2D LiDAR on the
-    true world, scan by scan, with its own random stream seeded by (seed, index), so
-    every start is reproducible on its own and runs do not share noise; in 3D a
-    simulated 3D range sensor (:class:`~hybridnav.sensors.lidar3d.Lidar3D`) and
-    :class:`~hybridnav.perception.scan3d.ScanPerception3D`, the same way.
-    """
-    sens = scenario.sensing
-    if sens.type == "map":
-        return None
-    if sens.type == "lidar" and scenario.dimension == 2:
-        from hybridnav.perception.scan2d import ScanPerception, SimulatedScanPerception
-        from hybridnav.sensors.lidar2d import Lidar2D
-
-        assert sens.range is not None
-        lidar = Lidar2D(
-            range=sens.range,
-            resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
-            noise_std=sens.noise_std,
-            dropout=sens.dropout,
-        )
-        rng = np.random.default_rng([sens.seed, index])
-        fam = family(scenario.controller_type)
-        if fam.scan_perception is not None:
-            scan_perception = fam.scan_perception(params, smoothing_beams(sens))
-        else:
-            scan_perception = ScanPerception(
-                params.r,
-                params.rs,
-                params.gamma,
-                smoothing_beams=smoothing_beams(sens),
-                noise_std=sens.noise_std,
-            )
-        return SimulatedScanPerception(scenario.world, lidar, scan_perception, rng)
-    # -- 3D lidar (chapter 5, Algorithm 5): a point cloud per control update -------------
-    if sens.type == "lidar" and scenario.dimension == 3:
-        from hybridnav.perception.scan3d import (
-            DEFAULT_AZIMUTH_RESOLUTION_DEG,
-            DEFAULT_ELEVATION_RESOLUTION_DEG,
-            ScanPerception3D,
-            SimulatedScanPerception3D,
-        )
-        from hybridnav.sensors.lidar3d import Lidar3D
-
-        assert sens.range is not None
-        lidar3d = Lidar3D(
-            range=sens.range,
-            azimuth_resolution_deg=(
-                sens.resolution_deg
-                if sens.resolution_deg is not None
-                else DEFAULT_AZIMUTH_RESOLUTION_DEG
-            ),
-            elevation_resolution_deg=(
-                sens.elevation_resolution_deg
-                if sens.elevation_resolution_deg is not None
-                else DEFAULT_ELEVATION_RESOLUTION_DEG
-            ),
-            noise_std=sens.noise_std,
-            dropout=sens.dropout,
-        )
-        rng = np.random.default_rng([sens.seed, index])
-        cloud_perception = ScanPerception3D(params.r, params.rs, params.gamma)
-        return SimulatedScanPerception3D(scenario.world, lidar3d, cloud_perception, rng)
-    # -- end 3D lidar ---------------------------------------------------------------------
-    raise ValueError(f"no perception for sensing {sens.type!r} in {scenario.dimension}D")
-
-
 def run_scenario(
     scenario: Scenario, progress: Callable[[float, float], None] | None = None
 ) -> ScenarioResult:
     """Run every start of a scenario; ``progress(done, total)`` counts runs (fractional)."""
-    starts = scenario.starts_centered
-    n = len(starts)
+    from hybridnav.assembly import assemble
+
+    n = len(scenario.starts)
     sim = scenario.simulation
     runs: list[RunResult] = []
-    fam = family(scenario.controller_type)
-    overrides = fam.overrides_for(
-        scenario.controller_params, scenario.sensing.type, scenario.sensing.noise_std
-    )
-    for i, x0 in enumerate(starts):
-        params = fam.params_for_start(
-            scenario.world,
-            scenario.radius,
-            scenario.safety_margin,
-            overrides,
-            x0,
-        )
+    for i in range(n):
+        setup = assemble(scenario, i)
 
         def report(t: float, i: int = i) -> None:
             if progress is not None:
                 progress(i + min(t / sim.t_max, 1.0), float(n))
 
-        common: dict[str, Any] = {
-            "t_max": sim.t_max,
-            "dt": sim.dt,
-            "goal_tolerance": sim.goal_tolerance,
-            "offset": scenario.target,
-            "progress": report,
-            "perception": perception_for(scenario, params, i),
-            "control_rate": sim.control_rate,
-            "stall_window": sim.stall_window,
-            "stall_distance": sim.stall_distance,
-            "max_wall_time": sim.max_wall_time,
-        }
         if scenario.model == "unicycle":
             run = run_unicycle_start(
-                fam,
+                setup.family,
                 scenario.world,
-                params,
-                x0,
+                setup.params,
+                setup.start,
                 heading=scenario.heading,
                 unicycle=scenario.unicycle,
-                **common,
+                perception=setup.perception,
+                progress=report,
+                **setup.run_options,
             )
         else:
             run = run_family_start(
-                fam, scenario.world, params, x0, max_speed=scenario.max_speed, **common
+                setup.family,
+                scenario.world,
+                setup.params,
+                setup.start,
+                max_speed=scenario.max_speed,
+                perception=setup.perception,
+                progress=report,
+                **setup.run_options,
             )
         runs.append(run)
         if progress is not None:

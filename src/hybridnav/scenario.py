@@ -35,6 +35,7 @@ name: ``load_scenario("fig3-7")``.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import functools
 import math
@@ -466,6 +467,28 @@ class Scenario:
     unicycle: Any = None
     """model: unicycle: the :class:`~hybridnav.control.unicycle.UnicycleParams`
     (ν_max = ``max_speed``, ω_max = ``max_turn_rate``, κν, κω, n); None otherwise."""
+    start_params: tuple[Any, ...] = field(default=(), hash=False, compare=False, repr=False)
+    """The controller family's parameters of every start, as the loader derived and
+    checked them (empty for a scenario built in code: :mod:`hybridnav.assembly` derives
+    them then)."""
+    start_params_key: tuple[Any, ...] = field(default=(), hash=False, compare=False, repr=False)
+    """:meth:`params_key` when ``start_params`` were derived: a copy made with other
+    starts, keys or world (``dataclasses.replace``) has another key, and its parameters
+    are derived again."""
+
+    def params_key(self) -> tuple[Any, ...]:
+        """What the parameters of the starts depend on."""
+        return (
+            self.controller_type,
+            self.starts,
+            self.target,
+            self.radius,
+            self.safety_margin,
+            tuple(sorted(self.controller_params.items())),
+            id(self.world),
+            self.sensing.type,
+            self.sensing.noise_std,
+        )
 
     @property
     def starts_centered(self) -> tuple[tuple[float, ...], ...]:
@@ -1909,14 +1932,16 @@ def _controller_check(
     simulation: SimulationSpec,
     max_speed: float | None,
     unicycle: Any = None,
-) -> float:
+) -> tuple[float, tuple[Any, ...]]:
     """Run the controller's parameter rules for every start (and, for the sampled-data
-    model, the control-period rule of SPEC §5); returns the rs used."""
+    model, the control-period rule of SPEC §5); returns the rs used and the parameters of
+    every start."""
     from hybridnav.control.registry import family
 
     fam = family(ctype)
     overrides = fam.overrides_for(params, sensing.type, sensing.noise_std)
     rs = safety_margin
+    derived: list[Any] = []
     for x0, loc in zip(centered, start_keys, strict=True):
         try:
             p = fam.params_for_start(world, radius, safety_margin, overrides, x0)
@@ -1947,8 +1972,9 @@ def _controller_check(
             err.line = _line_of(chk.node, _key_loc(err.key))
             raise err from None
         rs = p.rs
+        derived.append(p)
     assert rs is not None
-    return float(rs)
+    return float(rs), tuple(derived)
 
 
 def _key_loc(key: str) -> tuple[str | int, ...]:
@@ -1997,7 +2023,7 @@ def _scenario(
     max_speed = unicycle.max_speed if unicycle is not None else doc.robot.max_speed
     _check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
-    rs = _controller_check(
+    rs, start_params = _controller_check(
         doc.controller.type,
         world,
         radius,
@@ -2019,7 +2045,7 @@ def _scenario(
         ):
             key = "elevation_resolution_deg"
         raise chk.error(("sensing", key), gap)
-    return Scenario(
+    scenario = Scenario(
         name=doc.name if doc.name is not None else stem,
         dimension=dim,
         target=target,
@@ -2037,6 +2063,9 @@ def _scenario(
         description=(doc.description or "").strip(),
         heading=math.radians(doc.robot.heading_deg or 0.0),
         unicycle=unicycle,
+    )
+    return dataclasses.replace(
+        scenario, start_params=start_params, start_params_key=scenario.params_key()
     )
 
 

@@ -153,8 +153,8 @@ def test_a_lidar_run_drops_beams_and_is_reproducible() -> None:
     one hybridnav run builds), and a run is the same every time."""
     from dataclasses import replace
 
+    from hybridnav.assembly import perception_for
     from hybridnav.control.registry import family
-    from hybridnav.runner import perception_for
 
     def first_run(dropout: float) -> Any:
         d = spec()

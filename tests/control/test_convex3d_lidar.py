@@ -19,12 +19,13 @@ import numpy as np
 import pytest
 import yaml
 
+from hybridnav.assembly import perception_for
 from hybridnav.campaign.worlds3d import random_convex_world_3d, random_free_points_3d
 from hybridnav.control.convex3d import Convex3DParams, sampled_data_check
 from hybridnav.control.registry import family
 from hybridnav.perception.map3d import MapPerception3D
 from hybridnav.perception.scan3d import ScanPerception3D, SimulatedScanPerception3D
-from hybridnav.runner import RunResult, perception_for, run_family_start, run_scenario
+from hybridnav.runner import RunResult, run_family_start, run_scenario
 from hybridnav.scenario import load_scenario
 from hybridnav.sensors.lidar3d import Lidar3D
 from hybridnav.world import World

@@ -5,7 +5,7 @@ A campaign run is the scenario of one start on one generated world (target frame
 target at the origin), with the campaign's robot, sensing and simulation and the
 controller's keys.  The campaign runs it the way ``hybridnav run`` runs a scenario
 (:func:`hybridnav.runner.run_scenario`, whose perception is
-:func:`hybridnav.runner.perception_for`), after the loader's rules
+:func:`hybridnav.assembly.perception_for`), after the loader's rules
 (:func:`loader_check`): a run the loader would refuse is ``rejected``, not run.  Its
 scenario file (:func:`scenario_document`) holds the world, the start, the controller
 keys and the sensing with the run's own noise seed; ``hybridnav run FILE`` reruns it.
@@ -136,7 +136,7 @@ def loader_check(scenario: Scenario) -> float:
     from hybridnav import scenario as sc
 
     chk = sc._Checker(f"{scenario.name}.yaml", None)
-    rs = sc._controller_check(
+    rs, _ = sc._controller_check(
         scenario.controller_type,
         scenario.world,
         scenario.radius,
@@ -159,7 +159,7 @@ def loader_check(scenario: Scenario) -> float:
 def run_as_scenario(scenario: Scenario) -> RunResult:
     """Run the scenario's one start as ``hybridnav run`` does
     (:func:`hybridnav.runner.run_scenario`: the perception of
-    :func:`~hybridnav.runner.perception_for`, the scenario's robot and simulation)."""
+    :func:`~hybridnav.assembly.perception_for`, the scenario's robot and simulation)."""
     from hybridnav.runner import run_scenario
 
     return run_scenario(scenario).runs[0]

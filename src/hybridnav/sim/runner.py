@@ -17,7 +17,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
-from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -191,8 +190,8 @@ def run_in_world(
     robot's), reading the family's scan perception with ``smoothing`` beams (None: 5
     with noise, 1 without).
     """
+    from hybridnav.assembly import scan_perception_2d
     from hybridnav.control.unicycle import UnicycleController
-    from hybridnav.runner import smoothing_beams
 
     rb = robot if robot is not None else Turtlebot3Burger()
     up = (
@@ -208,15 +207,7 @@ def run_in_world(
     params = fam.params_for_start(world, rb.radius, safety_margin, fam_overrides, start)
     cfg = config if config is not None else PhysicsConfig()
     unicycle_check(params, up, cfg.scan_rate)
-    beams = smoothing_beams(SimpleNamespace(smoothing_beams=smoothing, noise_std=lidar.noise_std))
-    if fam.scan_perception is not None:
-        perception = fam.scan_perception(params, beams)
-    else:
-        from hybridnav.perception.scan2d import ScanPerception
-
-        perception = ScanPerception(
-            params.r, params.rs, params.gamma, smoothing_beams=beams, noise_std=lidar.noise_std
-        )
+    perception = scan_perception_2d(fam, params, smoothing, lidar.noise_std)
     controller = UnicycleController(fam.make_controller(params), up)
     sim = PhysicsSim(world, (float(start[0]), float(start[1]), float(heading)), lidar, rb, cfg)
     run = sim.run(

@@ -110,13 +110,18 @@ def _draw_ring(
     """Draw chapter 4's virtual ring ∂B_vr(c), vr = ra + γ (4.40), for the scan at pose;
     returns the title suffix.  ring_center's status 1: one contact, c is (4.42)
     (Fig. 4.20b); 2: wedged against several points (Fig. 4.20c); else no ring."""
+    from hybridnav.assembly import smoothing_beams
     from hybridnav.perception.ring2d import RingScanPerception, ring_center
-    from hybridnav.runner import smoothing_beams
 
     x, y, th = pose
     vr = float(params.r + params.rs + params.gamma)
     perc = RingScanPerception(
-        params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams(scenario.sensing)
+        params.r,
+        params.rs,
+        params.gamma,
+        smoothing_beams=smoothing_beams(
+            scenario.sensing.smoothing_beams, scenario.sensing.noise_std
+        ),
     )
     ranges = perc.smoothed(scan)
     c, contacts, status = ring_center(scan, np.array([x, y]), vr, th, perc.tie, ranges=ranges)
