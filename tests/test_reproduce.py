@@ -66,7 +66,7 @@ def test_reproduce_chapter5_fig5_3(tmp_path: Path) -> None:
 
 
 def test_chapter4_names_the_thesis_figures() -> None:
-    from hybridnav.reproduce_ch4 import EXTRA_FIGURES
+    from hybridnav.reproduce.chapter4 import EXTRA_FIGURES
 
     jobs = CHAPTERS["chapter4"]
     assert [(j.figure, j.scenario) for j in jobs] == [

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hybridnav.cli import main
-from hybridnav.reproduce_ch4 import (
+from hybridnav.reproduce.chapter4 import (
     EXTRA_FIGURES,
     APFSettings,
     apf_comparison_figure,

@@ -11,7 +11,7 @@ from PIL import Image
 from hybridnav.cli import main
 from hybridnav.comparison import same_world
 from hybridnav.reproduce import CHAPTERS
-from hybridnav.reproduce_comparison import WRITERS
+from hybridnav.reproduce.comparison import WRITERS
 from hybridnav.scenario import load_scenario
 
 

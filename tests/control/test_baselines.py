@@ -284,7 +284,7 @@ def test_hybrid_reaches_the_target_where_a_baseline_stalls(
 
 def test_hybrid_refuses_the_touching_u_trap_of_the_apf_test() -> None:
     # the U_TRAP's three boxes are 0.05 m apart: not a chapter-3 world (Assumption 3.1);
-    # the chapter-3 U of Fig. 1.1 (separated bars) is in tests/test_reproduce_comparison.py
+    # the chapter-3 U of Fig. 1.1 (separated bars) is in tests/test_reproduce/comparison.py
     from hybridnav.control.registry import family
 
     fam = family("hybrid_convex_2d")

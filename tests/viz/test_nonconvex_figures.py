@@ -334,7 +334,7 @@ def test_virtual_ring_traces_the_modified_boundary(tmp_path: Path) -> None:
 
 
 def test_trap_comparison_figure(tmp_path: Path) -> None:
-    from hybridnav.reproduce_ch4 import apf_runs
+    from hybridnav.reproduce.chapter4 import apf_runs
 
     scenario, result = _run("u-trap")
     runs, _apf = apf_runs(scenario, result.runs[0].params)

@@ -24,7 +24,7 @@ from hybridnav.runner import ScenarioResult, run_scenario
 from hybridnav.scenario import Scenario, load_scenario
 
 if TYPE_CHECKING:
-    from hybridnav.reproduce import FigureJob
+    from hybridnav.reproduce.jobs import FigureJob
 
 __all__ = ["WRITERS", "comparison_job"]
 
