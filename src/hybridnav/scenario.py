@@ -1951,6 +1951,40 @@ def _controller_check(
     return float(rs)
 
 
+def _ch5_landing_bound_check(
+    doc: ScenarioFile,
+    dim: int,
+    world: Any,
+    radius: float,
+    rs: float,
+    params: Mapping[str, Any],
+    centered: Sequence[tuple[float, ...]],
+    sensing: SensingSpec,
+    chk: _Checker,
+) -> None:
+    """Chapter 5 from a 3D lidar: the landing bound must leave room to exit avoidance,
+    e(ra + ϱ*) < ϱ* (:func:`hybridnav.perception.scan3d.exit_margin_check`)."""
+    ctype = doc.controller.type
+    if dim != 3 or sensing.type != "lidar" or ctype not in ("hybrid_convex_3d", "hybrid_sphere_3d"):
+        return
+    from hybridnav.control.registry import family
+    from hybridnav.perception.scan3d import exit_margin_check
+
+    fam = family(ctype)
+    overrides = fam.overrides_for(params, sensing.type, sensing.noise_std)
+    p = fam.params_for_start(world, radius, rs, overrides, centered[0])
+    bad = exit_margin_check(
+        sensing.resolution_deg or _DEFAULT_RES_3D,
+        sensing.elevation_resolution_deg or _DEFAULT_RES_3D,
+        sensing.noise_std,
+        p.ra,
+        p.gamma_s,
+        p.gamma_a,
+    )
+    if bad is not None:
+        raise chk.error(("sensing", bad[0]), bad[1])
+
+
 def _key_loc(key: str) -> tuple[str | int, ...]:
     """``"obstacles[2].disk"`` -> ``("obstacles", 2, "disk")`` (inverse of :func:`dotted`)."""
     out: list[str | int] = []
@@ -2019,6 +2053,7 @@ def _scenario(
         ):
             key = "elevation_resolution_deg"
         raise chk.error(("sensing", key), gap)
+    _ch5_landing_bound_check(doc, dim, world, radius, rs, controller_params, centered, sensing, chk)
     return Scenario(
         name=doc.name if doc.name is not None else stem,
         dimension=dim,

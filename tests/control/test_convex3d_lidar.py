@@ -11,7 +11,6 @@ third seed).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
@@ -44,15 +43,16 @@ reports (v = [ηI + (1 − |η|)R(a)]P(a)xπ), so only rounding moves x off P(h,
 
 
 def sampling_tolerance(params: Convex3DParams) -> float:
-    """How far the robot may enter D_ra (eating into rs, never into the body).
+    """How far the robot may enter D_ra: 1 mm, the promise of docs/sensor-safety.md.
 
-    The scan's seg_d exceeds the map's by up to the beam spacing at the capsule's depth
-    (tests/perception/test_scan3d.py, LANDING_FACTOR·(ra + γ)·tan δ_c): where the true
-    straight path passes just inside D_ra, the scan may exit (or not land) and the robot
-    follows that path for a few ticks before it lands.  Measured over 1000 worlds: at
-    most 0.011 m (0.16 γa); allowed: 2(ra + γ)·tan δ_c (0.035–0.089 m here)."""
-    tan_dc = math.tan(0.5 * math.radians(math.hypot(RESOLUTION_DEG, RESOLUTION_DEG)))
-    return 2.0 * (params.ra + params.gamma) * tan_dc
+    The scan's landing test reads the landing bound of ScanPerception3D (the raw minimum
+    less the cloud's spacing, dropped beams and noise at each return ahead), so it lands
+    wherever the true straight path may meet D_ra; before it, the raw minimum let the
+    robot follow a path passing up to a beam spacing inside D_ra beside an edge between
+    beams (cert-ch5-lidar: 9 runs in 10,000, up to 7.9 mm;
+    tests/control/test_convex3d_lidar_edges.py)."""
+    del params
+    return 1e-3
 
 
 def draw(seed: int) -> tuple[World, float, float, np.ndarray, np.random.Generator]:

@@ -24,10 +24,13 @@ from hybridnav.control.convex3d import Convex3DParams, HybridConvex3D, State3D
 from hybridnav.geometry import Box3D, Ellipsoid, Polytope, Sphere, Workspace3D
 from hybridnav.perception.map3d import MapPerception3D
 from hybridnav.perception.scan3d import (
+    DEFAULT_FEATURE_ANGLE_DEG,
     MAX_CLOSEST_COUNT,
     ScanPerception3D,
     SimulatedScanPerception3D,
     grid_shape,
+    grid_spacing,
+    landing_bound,
 )
 from hybridnav.sensors.lidar3d import Lidar3D, PointCloud
 from hybridnav.world import World
@@ -104,13 +107,21 @@ def test_the_scan_answers_as_the_map_within_the_resolution(seed: int, resolution
     assert len(world.obstacles) >= 4
     lidar = Lidar3D(4.0, resolution, resolution)
     tan_dc = math.tan(half_diagonal(lidar))
-    per = ScanPerception3D(R, RS, GAMMA)
+    per = ScanPerception3D(R, RS, GAMMA, conservative=False)
+    bounded = ScanPerception3D(R, RS, GAMMA)
     exact = MapPerception3D(world)
     margin = LANDING_FACTOR * (RA + GAMMA) * tan_dc
     for x in band_points(world, 25, seed):
         m = exact.observe(x)
         cloud = lidar.scan(world.scene, x)
         o = per.observe_cloud(cloud, x)
+        # the landing bound: below the map's seg_d where the path comes nearer O_k than
+        # x (tests/perception/test_scan3d_bound.py), the raw minimum minus at most e(Rs)
+        low, raw = bounded.segment_distances(cloud, x)
+        assert raw == o.seg_d and low <= raw
+        if m.seg_d < m.d - 1e-9:
+            assert low <= m.seg_d + 1e-9, (low, m.seg_d)
+        assert low >= raw - landing_bound(4.0, *grid_spacing(lidar.directions), 0.0) - 1e-12
         assert o.k >= 0 and o.n_closest == 1 and o.d0 == math.inf
         # d: exact from below, the resolution bound from above
         assert o.d >= m.d - 1e-9
@@ -156,7 +167,17 @@ def test_clusters_and_points_are_consistent_with_the_observation() -> None:
     xx = float(x @ x)
     t = np.clip(-((pts - x) @ x) / xx, 0.0, 1.0)
     foot = (1.0 - t)[:, None] * x[None, :]
-    assert o.seg_d == pytest.approx(float(np.min(np.linalg.norm(pts - foot, axis=1))), abs=1e-12)
+    seg_i = np.linalg.norm(pts - foot, axis=1)
+    low, raw = per.segment_distances(cloud, x)
+    assert raw == pytest.approx(float(np.min(seg_i)), abs=1e-12)
+    # the landing bound (no dropped beams, σ = 0): e_i = r_i·2 sin(D_i/2)/sin θ_min with
+    # D_i the cell diagonal at beam i's ring
+    d_az, d_el = grid_spacing(lidar.directions)
+    u = cloud.directions[labels == nearest]
+    r = cloud.ranges[labels == nearest]
+    diag = np.hypot(d_az * np.hypot(u[:, 0], u[:, 1]), d_el)
+    e = r * 2.0 * np.sin(diag / 2.0) / math.sin(math.radians(DEFAULT_FEATURE_ANGLE_DEG))
+    assert o.seg_d == low == pytest.approx(max(float(np.min(seg_i - e)), 0.0), abs=1e-12)
     assert o.d == pytest.approx(float(np.nanmin(cloud.ranges)), abs=0.0)
 
 
@@ -413,8 +434,16 @@ def test_grid_shape() -> None:
 
 
 def test_arguments_are_checked() -> None:
-    for bad in ({"radius": -1.0}, {"safety_margin": 0.0}, {"gamma": math.nan}):
-        kw = {"radius": R, "safety_margin": RS, "gamma": GAMMA, **bad}
+    for bad in (
+        {"radius": -1.0},
+        {"safety_margin": 0.0},
+        {"gamma": math.nan},
+        {"feature_angle_deg": 0.0},
+        {"feature_angle_deg": 91.0},
+        {"noise_sigmas": -1.0},
+        {"noise_std": math.inf},
+    ):
+        kw: dict[str, Any] = {"radius": R, "safety_margin": RS, "gamma": GAMMA, **bad}
         with pytest.raises(ValueError):
             ScanPerception3D(**kw)
     with pytest.raises(ValueError, match="cluster_gap"):

@@ -13,7 +13,11 @@ every segment ending on ∂O_W enters int D_ra(O_W)).  From the cloud:
 - ∂O_c = ∂O_i ∩ ∂O (5.31), the detected points of the closest obstacle, found by
   clustering the cloud (see :class:`ScanPerception3D`) and taking i*'s cluster;
 - the landing test ∂O_c ∩ int D_ra(Ls(x, 0)) ≠ ∅ (steps 7 and 18), in the form the
-  controller consumes: ``seg_d = min_{q ∈ ∂O_c} d(q, Ls(x, 0))`` compared with ra.
+  controller consumes: ``seg_d`` compared with ra, where ``seg_d`` is a lower bound of
+  d(Ls(x, 0), O_k) from the cloud: min over q ∈ ∂O_c of d(q, Ls(x, 0)) − e(q), e the
+  cloud's spacing and noise at q (the landing bound, :class:`ScanPerception3D`).  The
+  controller reads it unchanged for landing (J_0, (5.12)) and exit (ER^h, (5.16)), so
+  both err on the side of avoidance.
 
 All the per-beam work (the minimum, the clustering, the segment distances and the tie
 count) runs in one compiled numba kernel per call.  The cloud must lie on the beam grid
@@ -25,6 +29,7 @@ cached.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -42,12 +47,18 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_AZIMUTH_RESOLUTION_DEG",
     "DEFAULT_ELEVATION_RESOLUTION_DEG",
+    "DEFAULT_FEATURE_ANGLE_DEG",
+    "DEFAULT_NOISE_SIGMAS",
     "DEFAULT_TIE_TOLERANCE_3D",
     "MAX_CLOSEST_COUNT",
+    "MAX_DROPPED_RUN",
     "RangeSensor3D",
     "ScanPerception3D",
     "SimulatedScanPerception3D",
+    "exit_margin_check",
     "grid_shape",
+    "grid_spacing",
+    "landing_bound",
 ]
 
 DEFAULT_AZIMUTH_RESOLUTION_DEG = 2.0
@@ -69,6 +80,20 @@ and a few mm on tight curvature.  5 mm is above that and far below the spacing
 r̄ > 2(ra + γ) of two obstacles.  The chapter-5 controller never reads ``n_closest``
 (every obstacle is convex, so Π is unique); it is reported for figures and tests.
 """
+
+DEFAULT_FEATURE_ANGLE_DEG = 45.0
+"""θ_min: the sharpest edge (dihedral angle) or vertex the landing bound assumes (degrees).
+
+A box's edges are 90°; the hulls of the campaign worlds' polytopes were measured to need
+no more than 1/sin 53° (see :class:`ScanPerception3D`, "Landing bound")."""
+
+DEFAULT_NOISE_SIGMAS = 3.0
+"""k of the landing bound's noise term kσ: a range reads more than kσ too long with
+probability 0.13 % (one-sided Gaussian tail)."""
+
+MAX_DROPPED_RUN = 8
+"""The landing bound widens a beam's cell by the dropped beams next to it, counted up
+to this many in each grid direction."""
 
 MAX_CLOSEST_COUNT = 16
 """``n_closest`` counts at most this many groups of minimisers (a robot at the centre of
@@ -226,8 +251,39 @@ def _labels_kernel(
     return nlab, (labels[istar] if istar >= 0 else -1)
 
 
+@njit(cache=True, inline="always")
+def _dropped_run(ranges: NDArray[np.float64], n_az: int, i: int, max_run: int) -> int:
+    """The longest run of dropped beams (NaN or negative) next to beam i on the grid.
+
+    Walks from i along the 8 grid directions (ring, column, diagonals; cyclic in
+    azimuth, ending at the first and last ring) at most ``max_run`` beams each.
+    """
+    n_el = ranges.shape[0] // n_az
+    e = i // n_az
+    a = i - e * n_az
+    worst = 0
+    for de in (-1, 0, 1):
+        for da in (-1, 0, 1):
+            if de == 0 and da == 0:
+                continue
+            run = 0
+            for s in range(1, max_run + 1):
+                e2 = e + s * de
+                if e2 < 0 or e2 >= n_el:
+                    break
+                a2 = (a + s * da) % n_az
+                if ranges[e2 * n_az + a2] >= 0.0:  # a return or +inf: not dropped
+                    break
+                run += 1
+            if run > worst:
+                worst = run
+    return worst
+
+
 @njit(
-    types.Tuple((_F, _I, _F, _F, _F, _I, _F))(_RO1, _RO2, _I, _F, _F, _F, _F, _F, _F),
+    types.Tuple((_F, _I, _F, _F, _F, _I, _F, _F))(
+        _RO1, _RO2, _I, _F, _F, _F, _F, _F, _F, _F, _F, _F, _F, _I
+    ),
     cache=True,
 )
 def _observe_kernel(
@@ -240,14 +296,22 @@ def _observe_kernel(
     x3: float,
     gap: float,
     tie: float,
-) -> tuple[float, int, float, float, float, int, float]:
-    """(d, k, px, py, pz, n_closest, seg_d) from one cloud: Algorithm 5's quantities."""
+    d_az: float,
+    d_el: float,
+    edge: float,
+    noise: float,
+    max_run: int,
+) -> tuple[float, int, float, float, float, int, float, float]:
+    """(d, k, px, py, pz, n_closest, seg_d, seg_raw) from one cloud: Algorithm 5's
+    quantities, ``seg_d`` the lower bound of :meth:`ScanPerception3D.observe_cloud`
+    (``edge`` = 1/sin θ_min, ``noise`` = kσ; ``edge`` < 0 switches the bound off:
+    seg_d = seg_raw)."""
     n = ranges.shape[0]
     parent = np.empty(n, dtype=np.int64)
     vidx = np.empty(n, dtype=np.int64)
     istar, d, nv = _cluster_core(ranges, dirs, n_az, rmax, gap, parent, vidx)
     if istar < 0:
-        return (math.inf, -1, math.nan, math.nan, math.nan, 0, math.inf)
+        return (math.inf, -1, math.nan, math.nan, math.nan, 0, math.inf, math.inf)
     px = x1 + d * dirs[istar, 0]
     py = x2 + d * dirs[istar, 1]
     pz = x3 + d * dirs[istar, 2]
@@ -260,8 +324,10 @@ def _observe_kernel(
     nm = 0  # the minimisers are collected at the front of vidx (nm ≤ m at step m)
     xx = x1 * x1 + x2 * x2 + x3 * x3
     ixx = 1.0 / xx if xx > 0.0 else 0.0
+    ix = math.sqrt(ixx)
     k = 0
     best = math.inf
+    low = math.inf
     for m in range(nv):  # in beam order, flattening the forest (see _cluster_core)
         i = vidx[m]
         rt = parent[parent[i]]
@@ -282,8 +348,23 @@ def _observe_kernel(
             e1 = t * x1 + r * u1
             e2 = t * x2 + r * u2
             e3 = t * x3 + r * u3
-            best = min(best, e1 * e1 + e2 * e2 + e3 * e3)
-    seg_d = math.sqrt(best)
+            q = e1 * e1 + e2 * e2 + e3 * e3
+            best = min(best, q)
+            if edge >= 0.0:
+                # the cell diagonal at this beam's ring, widened by dropped neighbours,
+                # as a chord at range r over sin θ_min, plus kσ (the class docstring);
+                # subtracted where the point may stand for one ahead on the path:
+                # (λ − x)·v > −e with v = −x/‖x‖
+                c_az = d_az * math.sqrt(u1 * u1 + u2 * u2)
+                diag = (1 + _dropped_run(ranges, n_az, i, max_run)) * math.sqrt(
+                    c_az * c_az + d_el * d_el
+                )
+                chord = 2.0 * math.sin(0.5 * min(diag, math.pi))
+                e = r * chord * edge + noise
+                ahead = -r * (u1 * x1 + u2 * x2 + u3 * x3) * ix
+                low = min(low, math.sqrt(q) - e if ahead > -e else math.sqrt(q))
+    seg_raw = math.sqrt(best)
+    seg_d = max(low, 0.0) if edge >= 0.0 else seg_raw
 
     # n_closest: the minimisers (ranges within tie of d) in groups, leader style: a
     # minimiser farther than the gap from the first point of every group so far starts
@@ -303,7 +384,7 @@ def _observe_kernel(
             ncl += 1
             if ncl == MAX_CLOSEST_COUNT:
                 break
-    return (d, k, px, py, pz, ncl, seg_d)
+    return (d, k, px, py, pz, ncl, seg_d, seg_raw)
 
 
 _observe = fast_entry(_observe_kernel)
@@ -348,6 +429,121 @@ def grid_shape(directions: ArrayLike) -> tuple[int, int]:
     return n_el, n_az
 
 
+def grid_spacing(directions: ArrayLike) -> tuple[float, float]:
+    """(Δaz, Δel) in radians of a :func:`grid_shape` grid: 2π/n_az (a full azimuth turn)
+    and the widest gap between consecutive rings (Δaz for a single ring)."""
+    d = np.asarray(directions, dtype=np.float64)
+    n_el, n_az = grid_shape(d)
+    d_az = 2.0 * math.pi / n_az
+    if n_el == 1:
+        return d_az, d_az
+    el = np.arcsin(np.clip(d[::n_az, 2], -1.0, 1.0))
+    return d_az, float(np.max(np.diff(el)))
+
+
+def landing_bound(
+    rng: float,
+    d_az: float,
+    d_el: float,
+    noise_std: float,
+    *,
+    feature_angle_deg: float = DEFAULT_FEATURE_ANGLE_DEG,
+    noise_sigmas: float = DEFAULT_NOISE_SIGMAS,
+    dropped: int = 0,
+) -> float:
+    """e(ρ): how much nearer the segment Ls(x, 0) an obstacle can be than a return at
+    range ρ says, on a grid of spacings (Δaz, Δel) (radians) with range noise σ.
+
+    e = 2 sin(D/2)·ρ/sin θ_min + kσ, D = (1 + dropped)·√(Δaz² + Δel²) (the cell
+    diagonal, widened by ``dropped`` dropped beams in a row); the derivation is in
+    :class:`ScanPerception3D`, "Landing bound".  The kernel uses the azimuth spacing of
+    the beam's ring, Δaz·cos φ ≤ Δaz, so this is an upper bound of what it subtracts.
+    """
+    diag = (1 + dropped) * math.hypot(d_az, d_el)
+    chord = 2.0 * math.sin(0.5 * min(diag, math.pi))
+    return rng * chord / math.sin(math.radians(feature_angle_deg)) + noise_sigmas * noise_std
+
+
+def _grid_bound(
+    azimuth_resolution_deg: float, elevation_resolution_deg: float, noise_std: float, at: float
+) -> tuple[float, float, float]:
+    """(e(at), Δaz, Δel) for a :class:`~hybridnav.sensors.lidar3d.Lidar3D` grid (its
+    rounding: a full turn, rings from −90° to 90°) with the default θ_min and k."""
+    n_az = max(1, round(360.0 / azimuth_resolution_deg))
+    n_el = round(180.0 / elevation_resolution_deg) + 1
+    d_az = 2.0 * math.pi / n_az
+    d_el = math.pi / (n_el - 1) if n_el > 1 else d_az
+    return landing_bound(at, d_az, d_el, noise_std), d_az, d_el
+
+
+def _largest_passing(ok: Callable[[float], bool], start: float) -> float | None:
+    """The first of start, 0.99·start, 0.99²·start, … (3 significant digits, at most 500
+    steps) for which ``ok`` holds; None if none does."""
+    v = start
+    for _ in range(500):
+        c = float(f"{v:.3g}")
+        if c > 0.0 and ok(c):
+            return c
+        v *= 0.99
+    return None
+
+
+def exit_margin_check(
+    azimuth_resolution_deg: float,
+    elevation_resolution_deg: float,
+    noise_std: float,
+    ra: float,
+    gamma_s: float,
+    gamma_a: float,
+) -> tuple[str, str] | None:
+    """The load-time rule of the landing bound: e(ra + ϱ*) < ϱ*, ϱ* = (γa + γs)/2.
+
+    The robot in avoidance settles on the level ϱ* of P(h, a) and must leave it where the
+    path clears the obstacle (ER^h, (5.16); arrival, Theorem 5.1): there the returns
+    ahead of x on the path must read at least ra + e, and at the point nearest the target
+    they are no nearer than ra + ϱ*.  With e(ra + ϱ*) ≥ ϱ* an exit is not assured (σ
+    0.02 m at 4° × 4° and γ 0.2: 1 run in 100 circled until t_max; 0.03 m: 2 in 100).
+    Returns (key, reason with the nearest values that pass), or None when it holds.
+    θ_min and k are :class:`ScanPerception3D`'s defaults.
+    """
+    rho = 0.5 * (gamma_a + gamma_s)
+    at = ra + rho
+    e, d_az, d_el = _grid_bound(azimuth_resolution_deg, elevation_resolution_deg, noise_std, at)
+    if e < rho:
+        return None
+    noise = DEFAULT_NOISE_SIGMAS * noise_std
+    fixes = []
+    sigma = _largest_passing(
+        lambda v: _grid_bound(azimuth_resolution_deg, elevation_resolution_deg, v, at)[0] < rho,
+        max(rho - (e - noise), 0.0) / DEFAULT_NOISE_SIGMAS,
+    )
+    if sigma is not None:
+        fixes.append(f"sensing.noise_std at most {sigma:g} m")
+    s_theta = math.sin(math.radians(DEFAULT_FEATURE_ANGLE_DEG))
+    half = min(1.0, max(rho - noise, 0.0) * s_theta / (2.0 * at))
+    res = _largest_passing(
+        lambda v: _grid_bound(v, v, noise_std, at)[0] < rho,
+        math.degrees(2.0 * math.asin(half)) / math.sqrt(2.0),
+    )
+    if res is not None:
+        fixes.append(
+            f"resolution_deg and elevation_resolution_deg at most {res:g}° (with this noise)"
+        )
+    fixes.append("larger gamma_s and gamma_a (ϱ* grows with them)")
+    key = (
+        "noise_std"
+        if res is None or noise >= e - noise
+        else ("elevation_resolution_deg" if d_el > d_az else "resolution_deg")
+    )
+    return key, (
+        f"the landing bound at the avoidance level, e(ra + ϱ*) = {e:.4g} m (the beam cell "
+        f"at {at:.4g} m over sin {DEFAULT_FEATURE_ANGLE_DEG:g}°, plus "
+        f"{DEFAULT_NOISE_SIGMAS:g}σ = {noise:.4g} m), is not below ϱ* = (γa + γs)/2 = "
+        f"{rho:.4g} m: the robot could not be sure to leave obstacle avoidance where the "
+        f"path clears the obstacle (ER^h, Theorem 5.1); use {', or '.join(fixes)}"
+    )
+
+
 # -- the perception ------------------------------------------------------------------------
 
 
@@ -376,14 +572,14 @@ class ScanPerception3D:
     - ``k`` = the label of i*'s cluster (clusters numbered 0, 1, … in the order of their
       first beam), −1 without returns.  **k indexes the scan's clusters, not world
       obstacles**; the controller only compares it with −1.
-    - ``seg_d`` = min over ∂O_c, the points of i*'s cluster (5.31), of d(λ, Ls(x, 0));
-      inf without returns.  ``seg_d < ra`` is Algorithm 5's ∂O_c ∩ int D_ra(Ls(x, 0)) ≠ ∅.
-      ∂O_c is a subset of O_k, so ``seg_d`` ≥ d(Ls(x, 0), O_k): the scan never lands
-      where the map would not.  It may miss a landing (or exit early) where the part of
-      O_k inside the capsule D_ra(Ls(x, 0)) is hidden from x or beyond Rs, or shallower
-      than the beam spacing there; in the last case the robot follows a straight path
-      that enters D_ra by at most that spacing before it lands — it eats into rs,
-      which must exceed it (4° grid: ≤ 0.011 m seen over 1000 generated runs).
+    - ``seg_d`` = the landing bound (below) of d(Ls(x, 0), O_k): min over ∂O_c, the
+      points λ_i of i*'s cluster (5.31), of d(λ_i, Ls(x, 0)) − e_i, clipped at 0; inf
+      without returns.  ``seg_d < ra`` is Algorithm 5's ∂O_c ∩ int D_ra(Ls(x, 0)) ≠ ∅
+      read conservatively: the scan lands wherever the true path may meet D_ra, and
+      exits avoidance (ER^h) only where it cannot.  With ``conservative=False`` it is
+      the raw minimum, which is ≥ d(Ls(x, 0), O_k) (∂O_c ⊂ O_k) and so misses landings
+      beside an edge or a vertex that lies between beams (cert-ch5-lidar: 9 runs in
+      10,000 up to 7.9 mm inside rs; :meth:`segment_distances` gives both).
     - ``n_closest`` = the number of distinct minimisers: the beams within
       ``tie_tolerance`` of d, in groups — a minimiser farther than ``cluster_gap`` from
       the first point of every earlier group starts a new one (at most
@@ -422,17 +618,60 @@ class ScanPerception3D:
     the largest gap the controller's own parameters guarantee, so it splits one obstacle
     as rarely as possible.
 
+    **Landing bound.**  Let q* be the point of O_k nearest the segment Ls(x, 0), at range ρ
+    in direction w, visible from x and within Rs.  The beam grid has spacings Δaz·cos φ (on
+    the ring of elevation φ) and Δel, so every direction lies in a grid cell whose diagonal
+    is D = √((Δaz cos φ)² + Δel²), and any line through w leaves a corner of that cell on
+    each side.  Near q* the obstacle's silhouette (or the face of an edge that faces x) is
+    such a side, so a beam of O_k's patch lies within the angle D of w: its ray passes
+    within the chord 2ρ sin(D/2) of q*.  Where it meets O_k it lands on a face through q*
+    (or beside it) inclined at most 90° − θ to that offset, θ the dihedral angle of the edge
+    at q* (for a vertex, of its sharpest edge), so the return λ lies within 2ρ sin(D/2)/sin
+    θ of q*, and d(λ, Ls) exceeds d(q*, Ls) by no more (1-Lipschitz).  The bound takes θ ≥
+    θ_min = ``feature_angle_deg`` (default 45°: a box needs 90°).  A dropped beam (NaN)
+    widens the cell: a run of m dropped beams next to beam i multiplies its D by 1 + m
+    (counted up to :data:`MAX_DROPPED_RUN` along each grid direction).  A range reads long
+    by more than kσ with probability 0.13 % for k = 3 (one-sided Gaussian); σ is the cloud's
+    stated ``noise_std`` (or the ``noise_std`` given here).  So, per return, e_i = r_i·2
+    sin(D_i/2)/sin θ_min + kσ, and ``seg_d`` = max(0, min_i (d(λ_i, Ls) − e_i)) ≤ d(Ls(x,
+    0), O_k) under those assumptions.  The subtraction is needed only where the path may
+    come nearer the obstacle than x is, i.e. for a q* ahead, (q* − x)·v > 0 with v = −x/‖x‖;
+    a return standing for such a q* lies within e_i of it, so only returns with (λ_i − x)·v
+    > −e_i have e_i subtracted — the others enter with their raw d(λ_i, Ls) = r_i.  This
+    spares the workspace boundary O_0 mostly: the path from x ∈ W_ra into a convex W
+    recedes from O_0 (below), whose nearest returns lie behind x; only where the path runs
+    nearly along the wall, within about e of D_ra(O_0), can its returns ahead make the scan
+    land (the avoidance that follows leaves at the point nearest the target).  The return's
+    range r_i stands for ρ; r_i ≥ ρ(1 − c) with c = 2 sin(D/2)/sin θ_min (0.14 at 4° × 4°),
+    which the choice of θ_min absorbs: measured in these units (noise-free, the campaign
+    worlds' boxes and polytopes — hulls of 4–12 random points —, 7,000 band points with q*
+    within Rs), the excess d(λ, Ls) − d(Ls, O_k) of the best return was at most 1.25·r_i·D
+    for a polytope's sharp vertex and 0.66·r_i·D for a box, against 1.41·r_i·D subtracted.
+    Not covered: a q* hidden from x or beyond Rs (as before), a sharper edge than θ_min (a
+    needle's tip can slip between beams whatever the bound), and range errors beyond kσ on
+    every beam near q* at once.
+
+    **The price: avoidance is entered more often and left later.**  The robot lands
+    wherever a return ahead is within ra + e of the path, and leaves only where none
+    is.  At the point c* of Theorem 5.1's argument (on the level ϱ* = (γa + γs)/2 of
+    P(h, a), nearest the target) the path leaves the obstacle along its normal, so the
+    returns near Π lie behind x and keep their raw value; a sufficient condition for
+    the exit there is e(ra + ϱ*) < ϱ*, which holds with the defaults at 4° × 4°,
+    σ 0.01 m and γ = 0.2 m: e(0.275 m) = 0.068 m < ϱ* = 0.075 m
+    (:func:`landing_bound`).  The campaign cert-ch5-lidar-200 went from 4.1 to 7.2
+    jumps per run on average, every run arriving.
+
     **d0 = inf (the workspace boundary).**  A scan cannot tell O_0's points from an
-    obstacle's; they form clusters like any other, and i*'s cluster may be O_0's.  This
-    is sound for a convex W: along Ls(x, 0) the distance to O_0 (the complement of a
-    convex set) is concave, hence at least min(d(x, O_0), d(0, O_0)) ≥ ra for x ∈ W_ra,
-    so O_0's points never make ``seg_d < ra``: its band lands nowhere (R_l^0 = ∅) and
-    lies in F_0 and R_e, as with the map.  The one change is J_1 (5.15): with d0 = inf
-    its term N_γ(D_ra(O_0)) is never decided through d0; a state in m = 1 inside O_0's
-    band jumps only through the other two terms (leaving the γ-band of the nearest
-    cluster, or ER^h), otherwise it flows.  Such a state is unreachable: avoidance
-    starts in the band of an obstacle O_i, i ≥ 1 (O_0's band lands nowhere), and stays
-    in it (Lemma D.1), which is disjoint from O_0's band (Remark 5.3), and a state
+    obstacle's; they form clusters like any other, and i*'s cluster may be O_0's.  This is
+    sound for a convex W: along Ls(x, 0) the distance to O_0 (the complement of a convex
+    set) is concave, hence at least min(d(x, O_0), d(0, O_0)) ≥ ra for x ∈ W_ra, so O_0's
+    points never make the raw minimum < ra: its band lands nowhere (R_l^0 = ∅) and lies in
+    F_0 and R_e, as with the map (the landing bound's exception is above). The one change is
+    J_1 (5.15): with d0 = inf its term N_γ(D_ra(O_0)) is never decided through d0; a state
+    in m = 1 inside O_0's band jumps only through the other two terms (leaving the γ-band of
+    the nearest cluster, or ER^h), otherwise it flows.  Such a state is unreachable:
+    avoidance starts in the band of an obstacle O_i, i ≥ 1 (O_0's band lands nowhere), and
+    stays in it (Lemma D.1), which is disjoint from O_0's band (Remark 5.3), and a state
     initialised in m = 1 jumps at once (J_s, (5.18)).
 
     **Frames.**  λ_i = x + r_i u_i: the cloud's ranges and directions are taken as seen
@@ -440,7 +679,19 @@ class ScanPerception3D:
     ``origin`` is not used.
     """
 
-    __slots__ = ("_cache", "gamma", "gap", "radius", "safety_margin", "tie")
+    __slots__ = (
+        "_cache",
+        "conservative",
+        "edge",
+        "feature_angle_deg",
+        "gamma",
+        "gap",
+        "noise_sigmas",
+        "noise_std",
+        "radius",
+        "safety_margin",
+        "tie",
+    )
 
     def __init__(
         self,
@@ -450,6 +701,10 @@ class ScanPerception3D:
         *,
         cluster_gap: float | None = None,
         tie_tolerance: float | None = None,
+        conservative: bool = True,
+        feature_angle_deg: float = DEFAULT_FEATURE_ANGLE_DEG,
+        noise_sigmas: float = DEFAULT_NOISE_SIGMAS,
+        noise_std: float | None = None,
     ) -> None:
         self.radius = _positive("radius", radius, allow_zero=True)
         self.safety_margin = _positive("safety_margin", safety_margin)
@@ -466,7 +721,22 @@ class ScanPerception3D:
             else _positive("tie_tolerance", tie_tolerance, allow_zero=True)
         )
         """The tie tolerance of ``n_closest``."""
-        self._cache: tuple[NDArray[np.float64], int] | None = None
+        self.conservative = bool(conservative)
+        """Report ``seg_d`` as the landing bound's lower bound (True) or the raw minimum."""
+        theta = float(feature_angle_deg)
+        if not (math.isfinite(theta) and 0.0 < theta <= 90.0):
+            raise ValueError(f"feature_angle_deg must lie in (0, 90], got {feature_angle_deg!r}")
+        self.feature_angle_deg = theta
+        """θ_min of the landing bound (degrees)."""
+        self.edge = 1.0 / math.sin(math.radians(theta))
+        """1/sin θ_min."""
+        self.noise_sigmas = _positive("noise_sigmas", noise_sigmas, allow_zero=True)
+        """k of the bound's noise term kσ."""
+        self.noise_std = (
+            None if noise_std is None else _positive("noise_std", noise_std, allow_zero=True)
+        )
+        """σ of the bound; None: each cloud's stated ``noise_std``."""
+        self._cache: tuple[NDArray[np.float64], int, float, float] | None = None
 
     @property
     def ra(self) -> float:
@@ -476,39 +746,65 @@ class ScanPerception3D:
     def __repr__(self) -> str:
         return (
             f"ScanPerception3D(radius={self.radius!r}, safety_margin={self.safety_margin!r}, "
-            f"gamma={self.gamma!r}, cluster_gap={self.gap!r}, tie_tolerance={self.tie!r})"
+            f"gamma={self.gamma!r}, cluster_gap={self.gap!r}, tie_tolerance={self.tie!r}, "
+            f"conservative={self.conservative!r}, feature_angle_deg={self.feature_angle_deg!r}, "
+            f"noise_sigmas={self.noise_sigmas!r}, noise_std={self.noise_std!r})"
         )
 
-    def _n_azimuth(self, cloud: PointCloud) -> int:
-        """n_az of the cloud's grid (:func:`grid_shape`), cached for the last directions
-        array seen: a sensor hands out the same read-only array with every scan, and the
-        cache holds a reference to it, so ``is`` identifies it."""
+    def _grid(self, cloud: PointCloud) -> tuple[int, float, float]:
+        """(n_az, Δaz, Δel) of the cloud's grid (:func:`grid_shape`, :func:`grid_spacing`),
+        cached for the last directions array seen: a sensor hands out the same read-only
+        array with every scan, and the cache holds a reference to it, so ``is``
+        identifies it."""
         dirs = cloud.directions
         c = self._cache
         if c is not None and c[0] is dirs:
-            return c[1]
+            return c[1], c[2], c[3]
         n_az = grid_shape(dirs)[1]
-        self._cache = (dirs, n_az)
-        return n_az
+        d_az, d_el = grid_spacing(dirs)
+        self._cache = (dirs, n_az, d_az, d_el)
+        return n_az, d_az, d_el
 
-    def observe_cloud(self, cloud: PointCloud, x: ArrayLike) -> Observation3D:
-        """The :class:`Observation3D` of Algorithm 5 at x from one cloud taken there.
+    def _n_azimuth(self, cloud: PointCloud) -> int:
+        return self._grid(cloud)[0]
 
-        One compiled call (see the class docstring for what each field means).
-        """
+    def _kernel(
+        self, cloud: PointCloud, x: ArrayLike
+    ) -> tuple[float, int, float, float, float, int, float, float]:
         xv = np.asarray(x, dtype=np.float64)
-        d, k, px, py, pz, ncl, seg_d = _observe(
+        n_az, d_az, d_el = self._grid(cloud)
+        sigma = cloud.noise_std if self.noise_std is None else self.noise_std
+        return _observe(
             cloud.ranges,
             cloud.directions,
-            self._n_azimuth(cloud),
+            n_az,
             cloud.range_max,
             float(xv[0]),
             float(xv[1]),
             float(xv[2]),
             self.gap,
             self.tie,
+            d_az,
+            d_el,
+            self.edge if self.conservative else -1.0,
+            self.noise_sigmas * sigma,
+            MAX_DROPPED_RUN,
         )
+
+    def observe_cloud(self, cloud: PointCloud, x: ArrayLike) -> Observation3D:
+        """The :class:`Observation3D` of Algorithm 5 at x from one cloud taken there.
+
+        One compiled call (see the class docstring for what each field means; ``seg_d``
+        is the landing bound's lower bound unless ``conservative=False``).
+        """
+        d, k, px, py, pz, ncl, seg_d, _raw = self._kernel(cloud, x)
         return Observation3D(d, k, px, py, pz, ncl, seg_d, math.inf)
+
+    def segment_distances(self, cloud: PointCloud, x: ArrayLike) -> tuple[float, float]:
+        """(bound, raw): the landing bound's lower bound of d(Ls(x, 0), O_k) and the raw
+        min over ∂O_c (5.31) of d(λ, Ls(x, 0)) (equal with ``conservative=False``)."""
+        out = self._kernel(cloud, x)
+        return out[6], out[7]
 
     def clusters(
         self, cloud: PointCloud, x: ArrayLike | None = None

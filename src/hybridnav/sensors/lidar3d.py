@@ -35,16 +35,25 @@ class PointCloud:
 
     ``ranges`` follows REP 117: a finite value in [0, range_max] is a return; ``+inf``
     means nothing was detected within range_max; ``NaN`` is a dropped beam.  Arrays are
-    stored read-only.
+    stored read-only.  ``noise_std`` is the sensor's stated standard deviation σ of a
+    range (its datasheet value, 0 for exact ranges): the chapter-5 scan perception
+    widens its landing and exit tests by a multiple of it
+    (:class:`~hybridnav.perception.scan3d.ScanPerception3D`).
     """
 
     origin: FloatArray
     directions: FloatArray
     ranges: FloatArray
     range_max: float
+    noise_std: float
 
     def __init__(
-        self, origin: ArrayLike, directions: ArrayLike, ranges: ArrayLike, range_max: float
+        self,
+        origin: ArrayLike,
+        directions: ArrayLike,
+        ranges: ArrayLike,
+        range_max: float,
+        noise_std: float = 0.0,
     ) -> None:
         o = _readonly(origin)
         d = np.asarray(directions, dtype=np.float64)
@@ -62,10 +71,14 @@ class PointCloud:
         rm = float(range_max)
         if not (rm > 0.0 and math.isfinite(rm)):
             raise ValueError(f"range_max must be a finite number > 0, got {range_max!r}")
+        sd = float(noise_std)
+        if not (sd >= 0.0 and math.isfinite(sd)):
+            raise ValueError(f"noise_std must be a finite number >= 0, got {noise_std!r}")
         object.__setattr__(self, "origin", o)
         object.__setattr__(self, "directions", dirs)
         object.__setattr__(self, "ranges", r)
         object.__setattr__(self, "range_max", rm)
+        object.__setattr__(self, "noise_std", sd)
 
     def __len__(self) -> int:
         return int(self.ranges.shape[0])
@@ -209,6 +222,7 @@ class Lidar3D:
         Ranges are exact (one compiled ray cast over the grid); then, with noise_std > 0,
         each return gets additive N(0, noise_std²) noise clipped to [0, range]; with
         dropout > 0 each beam is independently replaced by NaN with that probability.
+        The cloud carries ``noise_std`` as its stated σ.
         ``rng`` is required (ValueError otherwise) as soon as either is non-zero.
         """
         if not isinstance(scene, Scene3D):
@@ -235,4 +249,4 @@ class Lidar3D:
                 ranges[hit] = np.clip(noisy, 0.0, self.range)
             if self.dropout > 0.0:
                 ranges[rng.random(ranges.shape[0]) < self.dropout] = np.nan
-        return PointCloud(p, dirs, ranges, self.range)
+        return PointCloud(p, dirs, ranges, self.range, self.noise_std)
