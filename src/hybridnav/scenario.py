@@ -1977,6 +1977,87 @@ def _controller_check(
     return float(rs), tuple(derived)
 
 
+def _ch5_landing_bound_check(
+    ctype: str, dim: int, p: Any, sensing: SensingSpec, chk: ErrorAt
+) -> None:
+    """Chapter 5 from a 3D lidar: the landing bound must leave room to exit avoidance,
+    e(ra + ϱ*) < ϱ* (:func:`hybridnav.perception.scan3d.exit_margin_check`); ``p`` are
+    the parameters of a start (the layers do not depend on the start)."""
+    if dim != 3 or sensing.type != "lidar" or ctype not in ("hybrid_convex_3d", "hybrid_sphere_3d"):
+        return
+    from hybridnav.perception.scan3d import exit_margin_check
+
+    bad = exit_margin_check(
+        sensing.resolution_deg or _DEFAULT_RES_3D,
+        sensing.elevation_resolution_deg or _DEFAULT_RES_3D,
+        sensing.noise_std,
+        p.ra,
+        p.gamma_s,
+        p.gamma_a,
+    )
+    if bad is not None:
+        raise chk.error(("sensing", bad[0]), bad[1])
+
+
+def _rules_of_a_built_scenario(
+    ctype: str,
+    dim: int,
+    world: Any,
+    radius: float,
+    safety_margin: float | None,
+    params: Mapping[str, Any],
+    centered: Sequence[tuple[float, ...]],
+    start_keys: Sequence[tuple[str | int, ...]],
+    chk: _Checker,
+    sensing: SensingSpec,
+    simulation: SimulationSpec,
+    max_speed: float | None,
+    unicycle: Any,
+) -> tuple[float, tuple[Any, ...]]:
+    """The rules between the keys, the world and the starts, once everything is built:
+    the controller's for every start (:func:`_controller_check`), the beam spacing
+    (:func:`beam_gap_check`) and chapter 5's exit margin.  Returns rs and the parameters
+    of every start."""
+    rs, start_params = _controller_check(
+        ctype, world, radius, safety_margin, params, centered, start_keys, chk, sensing,
+        simulation, max_speed, unicycle,
+    )
+    gap = beam_gap_check(sensing, dim, radius + rs)
+    if gap is not None:
+        key = "resolution_deg"
+        if dim == 3 and (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) > (
+            sensing.resolution_deg or _DEFAULT_RES_3D
+        ):
+            key = "elevation_resolution_deg"
+        raise chk.error(("sensing", key), gap)
+    _ch5_landing_bound_check(ctype, dim, start_params[0], sensing, chk)
+    return rs, start_params
+
+
+def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:
+    """The loader's rules between keys, world and starts, on a scenario built in code (a
+    campaign's run): raises :class:`~hybridnav.errors.ScenarioError` naming the scenario
+    key, as the loader does; returns rs and the parameters of every start.  The rules on
+    the file's text and magnitudes are the loader's alone."""
+    given = None if math.isnan(scenario.safety_margin) else scenario.safety_margin
+    return _rules_of_a_built_scenario(
+        scenario.controller_type,
+        scenario.dimension,
+        scenario.world,
+        scenario.radius,
+        given,
+        scenario.controller_params,
+        scenario.starts_centered,
+        [("robot", "start")] if len(scenario.starts) == 1 else
+        [("robot", "starts", i) for i in range(len(scenario.starts))],
+        _Checker(f"{scenario.name}.yaml", None),
+        scenario.sensing,
+        scenario.simulation,
+        scenario.max_speed,
+        scenario.unicycle,
+    )
+
+
 def _key_loc(key: str) -> tuple[str | int, ...]:
     """``"obstacles[2].disk"`` -> ``("obstacles", 2, "disk")`` (inverse of :func:`dotted`)."""
     out: list[str | int] = []
@@ -2023,8 +2104,9 @@ def _scenario(
     max_speed = unicycle.max_speed if unicycle is not None else doc.robot.max_speed
     _check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
-    rs, start_params = _controller_check(
+    rs, start_params = _rules_of_a_built_scenario(
         doc.controller.type,
+        dim,
         world,
         radius,
         doc.controller.safety_margin,
@@ -2037,14 +2119,6 @@ def _scenario(
         max_speed,
         unicycle,
     )
-    gap = beam_gap_check(sensing, dim, radius + rs)
-    if gap is not None:
-        key = "resolution_deg"
-        if dim == 3 and (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) > (
-            sensing.resolution_deg or _DEFAULT_RES_3D
-        ):
-            key = "elevation_resolution_deg"
-        raise chk.error(("sensing", key), gap)
     scenario = Scenario(
         name=doc.name if doc.name is not None else stem,
         dimension=dim,

@@ -117,43 +117,19 @@ def run_scenario_of(
     )
 
 
-def _given_rs(scenario: Scenario) -> float | None:
-    return None if math.isnan(scenario.safety_margin) else scenario.safety_margin
-
-
 def loader_check(scenario: Scenario) -> float:
     """The controller rules ``hybridnav run`` applies to a scenario when it loads it (the
     parameters for the start, the sampled-data period rule, the noise rule, the sensing
-    radius, the unicycle's band rule); returns rs.  Raises
-    :class:`~hybridnav.errors.ScenarioError` naming the scenario key, as the loader does.
-
-    This calls the loader's own checks (``hybridnav.scenario._controller_check`` and,
-    where this version has it, ``beam_gap_check``), so a campaign refuses the runs a
-    scenario file would; the rules on the file's text and magnitudes are checked on
-    each violating run's file when it is written
-    (:func:`hybridnav.campaign.violations.write_violations`).
+    radius, the unicycle's band rule, the beam spacing, chapter 5's exit margin): the
+    loader's own :func:`hybridnav.scenario.check_scenario`; returns rs.  Raises
+    :class:`~hybridnav.errors.ScenarioError` naming the scenario key, as the loader does;
+    the rules on the file's text and magnitudes are checked on each violating run's file
+    when it is written (:func:`hybridnav.campaign.violations.write_violations`).
     """
-    from hybridnav import scenario as sc
+    from hybridnav.scenario import check_scenario
 
-    chk = sc._Checker(f"{scenario.name}.yaml", None)
-    rs, _ = sc._controller_check(
-        scenario.controller_type,
-        scenario.world,
-        scenario.radius,
-        _given_rs(scenario),
-        scenario.controller_params,
-        scenario.starts_centered,
-        [("robot", "start")],
-        chk,
-        scenario.sensing,
-        scenario.simulation,
-        scenario.max_speed,
-        scenario.unicycle,
-    )
-    gap = sc.beam_gap_check(scenario.sensing, scenario.dimension, scenario.radius + rs)
-    if gap is not None:  # the loader's beam-spacing rule
-        raise chk.error(("sensing", "resolution_deg"), gap)
-    return float(rs)
+    rs, _ = check_scenario(scenario)
+    return rs
 
 
 def run_as_scenario(scenario: Scenario) -> RunResult:
@@ -273,7 +249,7 @@ def scenario_document(
     elif scenario.max_speed is not None:
         robot["max_speed"] = float(scenario.max_speed)
     controller: dict[str, Any] = {"type": scenario.controller_type}
-    rs = _given_rs(scenario)
+    rs = None if math.isnan(scenario.safety_margin) else scenario.safety_margin
     if rs is not None:
         controller["safety_margin"] = float(rs)
     controller.update(_plain(dict(scenario.controller_params)))
