@@ -237,3 +237,46 @@ def test_unicycle_refusals(changes: dict[str, Any], key: str, fragment: str) -> 
         parse_scenario(text)
     assert e.value.key == key, str(e.value)
     assert fragment in e.value.rule, str(e.value)
+
+
+def ch3_disk_start(rho0: float, heading_deg: float, rate: float | None) -> str:
+    """Chapter 3 (γ 0.3, γs 0.2, γa 0.1, κ 1, rs 0.03) from the map, the Burger starting
+    ``rho0`` outside D_ra of a disk between it and the target, at ``heading_deg``."""
+    start = [-1.0 - 0.3 - RA - rho0, 0.0]
+    d: dict[str, Any] = {
+        "robot": {"radius": R, "start": start, "model": "unicycle", "heading_deg": heading_deg},
+        "obstacles": [{"disk": {"center": [-1.0, 0.0], "radius": 0.3}}],
+        "controller": {
+            "type": "hybrid_convex_2d",
+            "safety_margin": RS,
+            "gamma": 0.3,
+            "gamma_s": 0.2,
+            "gamma_a": 0.1,
+            "kappa": 1.0,
+        },
+        "simulation": {"t_max": 60.0, "control_rate": rate},
+    }
+    if rate is None:
+        del d["simulation"]["control_rate"]
+    return yaml.safe_dump(d)
+
+
+@pytest.mark.parametrize("rate", [5.0, None])
+@pytest.mark.parametrize(("rho0", "heading_deg"), [(0.001, 0.0), (0.02, -45.0), (0.05, -45.0)])
+def test_chapter_3_start_in_the_band_facing_an_obstacle(
+    rate: float | None, rho0: float, heading_deg: float
+) -> None:
+    """Accepted by the loader (the landing rule γs + rs > D holds); without the approach
+    gate each of these collided (ϱ down to −31 mm); with it ϱ ≥ −1 mm and it arrives."""
+    (run,) = run_scenario(parse_scenario(ch3_disk_start(rho0, heading_deg, rate))).runs
+    assert run.status == "reached"
+    assert run.min_clearance >= RS - 1e-3, run.min_clearance
+
+
+def test_chapter_3_unicycle_needs_the_gate_rate() -> None:
+    """The gate holds ν for one period: at most T_h/2 (4 Hz), as in chapter 4."""
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario(ch3_disk_start(0.1, 0.0, 3.8))
+    assert e.value.key == "simulation.control_rate", str(e.value)
+    assert "approach gate" in e.value.rule, str(e.value)
+    parse_scenario(ch3_disk_start(0.1, 0.0, 4.0))

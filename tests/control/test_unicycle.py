@@ -21,6 +21,8 @@ from hybridnav.control.unicycle import (
     band_lambda,
     flat_wall_extent,
     flat_wall_overshoot,
+    progress_gate,
+    sweep_max_cos,
     turn_in_depth,
     unicycle_check,
     velocity_mapping,
@@ -515,3 +517,112 @@ def test_decisive_turn_leaves_the_equilibrium_of_4_48() -> None:
     for e in (2.0, -2.5):  # beyond 90°: full rate, towards θd
         w = velocity_mapping(e, (1.0, 0.0), BURGER, True)[1]
         assert w == pytest.approx(-math.copysign(TURTLEBOT3_BURGER_MAX_TURN_RATE, e))
+
+
+# -- the tangent tie and the progress gate (cert-ch4-lidar-unicycle, 10,000 worlds) ----------
+
+
+def test_approach_gate_caps_the_closing_rate_not_a_tangent_heading() -> None:
+    """Below the barrier a heading whose approach component is a rounding error moves on
+    (the stalled run had a = 1.2e-15 at ϱ = −0.73 mm); a real approach is still stopped."""
+    up = 0.5 * math.pi  # f points up: the wall is below
+    for a in (1e-15, 1e-12, 1e-10):
+        theta = -math.asin(a)  # along the wall, tilted down by a
+        assert sweep_max_cos(theta, 0.0, -up) == pytest.approx(a, rel=1e-6)
+        assert approach_gate(0.15, 0.0, theta, up, -7.3e-4, 0.5) == 0.15
+    assert approach_gate(0.15, 0.0, -math.asin(1e-3), up, -7.3e-4, 0.5) == 0.0
+    assert approach_gate(0.15, 0.0, -math.asin(0.1), up, 1e-3, 0.5) == pytest.approx(0.03)
+
+
+def test_a_tangent_straight_path_below_the_barrier_is_not_a_standstill() -> None:
+    """The stalled run of cert-ch4-lidar-unicycle (world 5507), reduced: move-to-target,
+    heading along −x (ω ≈ 0), the observed closest point abeam and a hair behind (no
+    landing: xᵀ(x − Π) < 0), the observed ϱ = −0.73 mm below the barrier −τ, and a heading
+    a hair towards Π.  The gate gave ν = 0, so the pose, and with it the scan, stayed
+    the same for ever (stalled after 10 s); the radial closing rate is ν·1e-12."""
+    _, params, _ = nonconvex_setup()
+    uc = UnicycleController(nc.HybridNonconvex2D(params), BURGER)  # type: ignore[arg-type]
+    ra = params.ra  # type: ignore[attr-defined]
+    x = np.array([1.48106228, 0.91819043])
+    xn = float(np.linalg.norm(x))
+    t_d = math.atan2(-x[1], -x[0])
+    d = ra - 7.3e-4
+    # Π abeam of the path, 1e-13 rad behind; the heading turned 1e-12 rad towards it
+    side = t_d - 0.5 * math.pi - 1e-13
+    px, py = x[0] + d * math.cos(side), x[1] + d * math.sin(side)
+    obs = Observation(d, 0, px, py, 1, d)
+    q = nc.NonconvexState(0, (3.0, 0.0))  # move-to-target, h far behind: no progress cap
+    pose = np.array([x[0], x[1], t_d - 1e-12])
+    assert float(x @ (x - np.array([px, py]))) < 0.0  # exit region: no landing
+    assert not uc.controller.in_jump_set(x, q, obs)
+    nu, w = uc.command(pose, q, obs)
+    assert abs(w) < 1e-10
+    assert nu == pytest.approx(min(BURGER.max_speed, 2.0 * xn * math.cos(1e-12)))
+
+
+def test_progress_gate_keeps_x_inside_the_exit_level() -> None:
+    """ν·b + ν²T_h/(4‖x‖) ≤ (room + τ)/T_h; idle before the first ε of progress."""
+    x = (2.0, 0.0)  # the target is to the left: facing left is towards it
+    eps, th = 0.12, 0.5
+    h = 2.0 + eps + 0.005  # room 5 mm
+    assert progress_gate(0.15, 0.0, math.pi, x, h, eps, th) == 0.15  # heading at the target
+    assert progress_gate(0.15, 0.0, 0.0, x, 2.0, eps, th) == 0.15  # room −ε: the start
+    away = progress_gate(0.15, 0.0, 0.0, x, h, eps, th)  # straight away
+    assert 0.0 < away < 0.15
+    # the bound it keeps, with ν held for T_h/2: ‖x‖ grows by at most (room + τ)/2
+    s = away * 0.5 * th
+    assert math.hypot(2.0 + s, 0.0) - 2.0 <= 0.5 * (0.005 + 1e-7) + 1e-15
+    sideways = progress_gate(0.15, 0.0, 0.5 * math.pi, x, 2.0 + eps, eps, th)  # room 0
+    assert sideways == pytest.approx(math.sqrt(1e-7 / 0.5 / (0.25 * 0.5 / 2.0)))  # √(R/c)
+    assert progress_gate(0.15, 0.0, 0.0, x, 2.0 + eps - 1e-7, eps, th) < 1e-12  # at −τ
+    # 108° from x: inwards; turning outwards, the sweep's worst heading (67°) counts
+    assert progress_gate(0.15, 0.0, 0.6 * math.pi, x, h, eps, th) == 0.15
+    assert progress_gate(0.15, -2.84, 0.6 * math.pi, x, h, eps, th) < 0.15
+
+
+def _exit_run(rate: float | None, heading_off_deg: float, room: float) -> tuple[object, float]:
+    """Move-to-target right after an exit with ‖x‖ = ‖h‖ − ε − room, facing away from the
+    target by ``heading_off_deg``; the Burger, the map perception, 20 s."""
+    from hybridnav.closed_loop import UnicycleClosedLoop
+    from hybridnav.control.registry import family
+    from hybridnav.hybrid.solver import simulate
+
+    world = World((Disk((-3.0, 3.0), 0.3),))
+    start = (2.0, 0.5)
+    over = {"alpha": 0.3, "kappa_s": 1.0, "kappa_r": 1.0, "gamma": 0.16, "gamma_s": 0.12}
+    params = nc.params_for_start(world, 0.105, 0.03, over, start)
+    fam = family("hybrid_nonconvex_2d")
+    uc = UnicycleController(fam.make_controller(params), BURGER)
+    per = ReshapedMapPerception(params.reshaped)
+    system = UnicycleClosedLoop(uc, per, Unicycle(BURGER.max_speed, BURGER.max_turn_rate))
+    xn = math.hypot(*start)
+    h_norm = xn + params.epsilon + room
+    q0 = nc.NonconvexState(0, (0.0, h_norm))
+    theta = math.atan2(-start[1], -start[0]) + math.radians(heading_off_deg)
+    cfg = fam.solver_config(params, 20.0, 0.01)
+    if rate is not None:
+        from dataclasses import replace
+
+        cfg = replace(cfg, control_period=1.0 / rate)
+
+    def monitor(pose: np.ndarray) -> tuple[float, str | None]:
+        return 1.0, "reached" if math.hypot(pose[0], pose[1]) <= 0.05 else None
+
+    sol = simulate(system, np.array([start[0], start[1], theta]), q0, cfg, monitor)
+    return sol, h_norm - params.epsilon
+
+
+@pytest.mark.parametrize("rate", [5.0, None])
+@pytest.mark.parametrize("heading_off_deg", [135.0, -120.0, 179.0])
+def test_move_to_target_after_an_exit_keeps_the_hit_point_decrease(
+    rate: float | None, heading_off_deg: float
+) -> None:
+    """The hit-point decrease of cert-ch4-lidar-unicycle (world 2964: ‖h₂‖ = 2.0098 against
+    ‖h₁‖ − ε = 2.0086), reduced: after an exit with 5 mm to spare, facing away from the
+    target, the unicycle moves along its heading while it turns (up to νmax/ωmax =
+    53 mm outwards), so a landing on the way would record a hit point above ‖h‖ − ε.
+    With the progress gate ‖x‖ stays ≤ ‖h‖ − ε + τ at every sample, and it arrives."""
+    sol, level = _exit_run(rate, heading_off_deg, 0.005)
+    norms = np.hypot(sol.arc.x[:, 0], sol.arc.x[:, 1])
+    assert float(np.max(norms)) <= level + 1e-7 + 1e-12, float(np.max(norms)) - level
+    assert sol.status == "reached"

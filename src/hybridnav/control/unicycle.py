@@ -35,14 +35,16 @@ text says n > 1 but names (1 + cos(θ − θd))/2 = cos²((θ − θd)/2), i.e. 
 factor; n ≥ 1 is accepted and 1 is the default.  With u_mod = 0 (at the target) θd is
 undefined and (ν, ω) = (0, 0).
 
-**Decision (the approach gate, chapter 4)**: (4.47) lets the robot drive at νmax with a
-large heading error whenever ‖u_mod‖ ≫ νmax (κs‖x‖ = 2 m/s: full speed up to 148° off
-θd), so a unicycle that starts, lands or turns near an obstacle heading into it moves
-into it while it turns (measured, Fig. 4.20 settings: a start 5 cm outside D_ra heading
-at a wall in move-to-target reached ϱ = −0.031, a start in the band −0.031, both
-collisions; the loader's landing rule never saw them).  Chapter 4's UnicycleController
-therefore caps ν by a barrier on the observed ϱ = d(x, O^M) − ra (the reshaped or
-virtual-ring distance, never larger than the true one):
+**Decision (the approach gate, chapters 4 and 3)**: (4.47) lets the robot drive at νmax
+with a large heading error whenever ‖u_mod‖ ≫ νmax (κs‖x‖ = 2 m/s: full speed up to 148°
+off θd), so a unicycle that starts, lands or turns near an obstacle heading into it
+moves into it while it turns (measured, Fig. 4.20 settings: a start 5 cm outside D_ra
+heading at a wall in move-to-target reached ϱ = −0.031, a start in the band −0.031,
+both collisions; the loader's landing rule never saw them; chapter 3 from a map, γ 0.3,
+γs 0.2, γa 0.1: starts 1 to 50 mm outside D_ra facing a disk collided).  The
+UnicycleController therefore caps ν by a barrier on the observed ϱ = d(x, O^M) − ra
+(chapter 4: the reshaped or virtual-ring distance, never larger than the true one;
+chapter 3: d(x, O)):
 
     ν ≤ (ϱ + τ) / (T_h · a),  a = max ⟨(cos ψ, sin ψ), −f⟩ over the headings ψ between θ
     and θ + ω T_h/2,
@@ -60,6 +62,41 @@ above T_h/2 and verifies the gated landing on a straight wall
 chapter-4 promise is clearance ≥ rs − 1 mm, not merely no contact.  A start anywhere in
 V_ra is thereby handled (no start-in-band refusal is needed): in the band it jumps to
 avoidance at once when ξ ∈ J_0 and the gate holds it off the wall while it turns.
+
+The gate caps the radial closing rate ν·a, not the tangential speed: a sweep whose a is
+at most :data:`APPROACH_TANGENT` (1e-9) is left alone.  Without this a rounding error
+stopped a run for good (cert-ch4-lidar-unicycle, world 5507): in move-to-target, heading
+along −x (ω = 0) on a straight path tangent to D_ra, the observed ϱ was −0.73 mm, below
+the barrier, with Π abeam — xᵀ(x − Π) = −1.6e-15, so no landing, and a = +1.2e-15, so
+ν = 0; with ν = ω = 0 nothing changes again (in the simulation not even the scan, which
+is taken at the same pose).  In exact arithmetic a heading along −x has a > 0 exactly
+when xᵀ(x − Π) > 0, and then ϱ < 0 implies a landing (the straight path is blocked
+whenever the observation has seg_d ≤ d), so the gate's ν = 0 with ω = 0 arises only at
+such a tie; the tolerance adds at most νmax·1e-9 m/s of closing (below 0.1 µm over a
+600 s run).
+
+**Decision (the progress gate, chapter 4)**: Theorem 4.1's hit-point decrease rests on
+two facts: avoidance ends in ER^h (4.22), ‖x‖ ≤ ‖h‖ − ε, and ‖x‖ does not grow in
+move-to-target (ẋ = −κs x), so the next hit point has ‖h'‖ ≤ ‖h‖ − ε.  A unicycle moves
+along its heading, and leaving avoidance it may face away from the target: until it
+has turned within 90° of θd, ‖x‖ grows, by up to νmax/(κω ωmax) = 53 mm for the Burger
+with the decisive turn (measured: ‖h₂‖ = 2.0098 m against ‖h₁‖ − ε = 2.0086 m,
+cert-ch4-lidar-unicycle world 2964).  Tightening ER^h by that much instead would ask
+for ε + 53 mm of progress, which Lemma 4.5 does not provide (ε ≤ ε_h).  In
+move-to-target the speed is therefore capped, as the approach gate caps it, so that ‖x‖
+stays ≤ ‖h‖ − ε + τ (τ = :data:`PROGRESS_RESERVE`, 0.1 µm, for rounding) once it is
+there: with room = ‖h‖ − ε − ‖x‖ ≥ −τ and b = the largest outward component
+⟨(cos ψ, sin ψ), x/‖x‖⟩ over the headings between θ and θ + ω T_h/2,
+
+    ν b + ν² T_h/(4‖x‖) ≤ (room + τ)/T_h.
+
+Held for T ≤ T_h/2, ‖x + d‖ ≤ ‖x‖ + ⟨x/‖x‖, d⟩ + ‖d‖²/(2‖x‖) with ⟨x/‖x‖, d⟩ ≤ νTb
+and ‖d‖ ≤ νT, so room + τ shrinks by at most a factor 1 − T/T_h per period (in
+continuous time it decays at most exponentially) and stays ≥ 0: every later landing
+records ‖h'‖ ≤ ‖h‖ − ε + τ.  The gate is idle while room < −τ — from the start (h =
+x(0)) and after a "left the band" exit without progress — and binds only while the
+heading has an outward component, i.e. facing more than 90° away from θd, where the
+decisive turn turns at κω ωmax: ν = 0 there is a turn in place, never a standstill.
 
 **Decision (a decisive turn, chapter 4)**: (4.48) has an equilibrium at θ − θd = π: ω =
 −κω ωmax sin(π) = 0 and ν = 0 by (4.47).  The band keeping reaches it — a robot that
@@ -97,6 +134,12 @@ APPROACH_RESERVE = 5e-4
 """τ of the approach gate (m): the barrier sits at ϱ = −τ, inside the 1 mm tolerance."""
 CLEARANCE_TOLERANCE = 1e-3
 """The chapter-4 unicycle keeps ϱ ≥ −this (true clearance ≥ rs − 1 mm)."""
+APPROACH_TANGENT = 1e-9
+"""A heading sweep whose approach component a is at most this is tangential: the approach
+gate leaves ν alone (closing at most νmax·1e-9 m/s; module docstring)."""
+PROGRESS_RESERVE = 1e-7
+"""τ of the progress gate (m): ‖x‖ ≤ ‖h‖ − ε + τ in move-to-target after an exit, so the
+next hit point keeps Theorem 4.1's decrease to 0.1 µm (rounding, not a tolerance)."""
 
 
 def _finite_positive(key: str, value: Any) -> float:
@@ -193,6 +236,19 @@ def velocity_mapping(
     return (min(nu, nu_max), max(-w_max, min(omega, w_max)))
 
 
+def sweep_max_cos(theta: float, sweep: float, direction: float) -> float:
+    """max cos(ψ − ``direction``) over the headings ψ between θ and θ + ``sweep``: the
+    largest component along ``direction`` of a heading the robot holds while it turns by
+    ``sweep`` (1 where the sweep passes through ``direction``)."""
+    a = max(math.cos(theta - direction), math.cos(theta + sweep - direction))
+    lo = min(0.0, sweep)
+    hi = max(0.0, sweep)
+    off = math.remainder(direction - theta, 2.0 * math.pi)
+    if any(lo <= off + k * 2.0 * math.pi <= hi for k in (-1, 0, 1)):
+        return 1.0
+    return a
+
+
 def approach_gate(
     nu: float,
     omega: float,
@@ -204,24 +260,53 @@ def approach_gate(
 ) -> float:
     """ν capped by the approach barrier (module docstring): with ``f_angle`` the angle of
     f = (x − Π)/‖x − Π‖ and ϱ = ``rho``, the worst approach rate a over the headings
-    between θ and θ + ω·``horizon``/2 must satisfy ν·a ≤ (ϱ + τ)/``horizon``."""
+    between θ and θ + ω·``horizon``/2 must satisfy ν·a ≤ (ϱ + τ)/``horizon``.  A sweep
+    with a ≤ :data:`APPROACH_TANGENT` is tangential and not capped (the radial closing
+    rate ν·a is capped, not the tangential speed)."""
     if not nu > 0.0:
         return nu
-    toward = f_angle + math.pi  # the heading straight at Π
-    sweep = 0.5 * horizon * omega
-    a = max(math.cos(theta - toward), math.cos(theta + sweep - toward))
-    # the sweep passes straight at Π: a = 1
-    lo = min(0.0, sweep)
-    hi = max(0.0, sweep)
-    off = math.remainder(toward - theta, 2.0 * math.pi)
-    if any(lo <= off + k * 2.0 * math.pi <= hi for k in (-1, 0, 1)):
-        a = 1.0
-    if a <= 0.0:
+    a = sweep_max_cos(theta, 0.5 * horizon * omega, f_angle + math.pi)
+    if a <= APPROACH_TANGENT:
         return nu
     room = rho + reserve
     if room <= 0.0:
         return 0.0
     return min(nu, room / (horizon * a))
+
+
+def progress_gate(
+    nu: float,
+    omega: float,
+    theta: float,
+    x: Sequence[float] | NDArray[np.float64],
+    hit_norm: float,
+    epsilon: float,
+    horizon: float,
+    reserve: float = PROGRESS_RESERVE,
+) -> float:
+    """ν capped in move-to-target so that ‖x‖ stays ≤ ‖h‖ − ε + τ once it got there
+    (module docstring, "the progress gate"): with room = ‖h‖ − ε − ‖x‖ ≥ −τ and b the
+    largest outward component ⟨(cos ψ, sin ψ), x/‖x‖⟩ over the headings ψ between θ and
+    θ + ω·``horizon``/2, ν is the largest value with
+    ν·b + ν²·``horizon``/(4‖x‖) ≤ (room + τ)/``horizon``.  Inactive (ν unchanged) while
+    room < −τ: before the first ε of progress, e.g. from the start, where h = x(0)."""
+    if not nu > 0.0:
+        return nu
+    x1 = float(x[0])
+    x2 = float(x[1])
+    xn = math.hypot(x1, x2)
+    if not (xn > 0.0 and math.isfinite(xn) and math.isfinite(hit_norm)):
+        return nu
+    slack = hit_norm - epsilon - xn + reserve  # room + τ
+    if slack < 0.0:
+        return nu
+    b = sweep_max_cos(theta, 0.5 * horizon * omega, math.atan2(x2, x1))
+    big_r = slack / horizon
+    c = 0.25 * horizon / xn
+    disc = math.sqrt(b * b + 4.0 * c * big_r)
+    # the positive root of c ν² + b ν − R, in the form without cancellation
+    cap = 2.0 * big_r / (b + disc) if b > 0.0 else (disc - b) / (2.0 * c)
+    return min(nu, cap)
 
 
 def _gate_terms(x: NDArray[np.float64], obs: Observation) -> tuple[float, float] | None:
@@ -348,13 +433,14 @@ def unicycle_check(
     """Refuse settings the unicycle cannot keep safe (ParameterError).
 
     The point robot turns at once when it lands at ϱ = γs; the unicycle overshoots.
-    Chapter 4: the approach gate (module docstring) needs ν held no longer than T_h/2,
-    so a control period 1/control_rate above ``approach_horizon``/2 is refused; and the
-    lowest ϱ of :func:`flat_wall_overshoot` (the gated band-keeping loop on a straight
-    wall, every landing heading) must stay above −:data:`CLEARANCE_TOLERANCE`, so the
-    true clearance stays ≥ rs − 1 mm.  The gate covers starts too (any pose in V_ra).
-    Chapter 3 (no band keeping, no gate): the bound γs + rs > :func:`turn_in_depth` with
-    ‖u‖ unbounded; it does not cover a start inside the band facing the obstacle.
+    Both chapters: the approach gate (module docstring) needs ν held no longer than
+    T_h/2, so a control period 1/control_rate above ``approach_horizon``/2 is refused.
+    Chapter 4: the lowest ϱ of :func:`flat_wall_overshoot` (the gated band-keeping loop
+    on a straight wall, every landing heading) must stay above
+    −:data:`CLEARANCE_TOLERANCE`, so the true clearance stays ≥ rs − 1 mm.  The gate
+    covers starts too (any pose in V_ra).  Chapter 3 (no band keeping in the mapping):
+    the bound γs + rs > :func:`turn_in_depth` with ‖u‖ unbounded on the landing; the
+    gate holds a start inside the band facing the obstacle off it.
     """
     gamma_s = float(controller_params.gamma_s)
     rs = float(controller_params.rs)
@@ -363,17 +449,17 @@ def unicycle_check(
         f"turning at ωmax = {params.max_turn_rate:g} rad/s from ν up to "
         f"{params.max_speed:g} m/s{rate}"
     )
+    horizon = params.approach_horizon
+    if control_rate is not None and not 1.0 / control_rate <= 0.5 * horizon:
+        raise ParameterError(
+            "simulation.control_rate",
+            f"the unicycle's approach gate holds ν for one control period, which must "
+            f"not exceed T_h/2 = {0.5 * horizon:.4g} s (approach_horizon {horizon:g} s): "
+            f"{control_rate:g} Hz is too slow; raise control_rate to at least "
+            f"{2.0 / horizon:.4g} Hz",
+        )
     kappa_r = getattr(controller_params, "kappa_r", None)
     if kappa_r is not None:
-        horizon = params.approach_horizon
-        if control_rate is not None and not 1.0 / control_rate <= 0.5 * horizon:
-            raise ParameterError(
-                "simulation.control_rate",
-                f"the unicycle's approach gate holds ν for one control period, which must "
-                f"not exceed T_h/2 = {0.5 * horizon:.4g} s (approach_horizon {horizon:g} s): "
-                f"{control_rate:g} Hz is too slow; raise control_rate to at least "
-                f"{2.0 / horizon:.4g} Hz",
-            )
         gamma = float(controller_params.gamma)
         low, high = flat_wall_extent(params, gamma, gamma_s, float(kappa_r), control_rate)
         exit_rho = (
@@ -447,11 +533,12 @@ class UnicycleController:
             raise TypeError(f"params must be UnicycleParams, got {type(params).__name__}")
         self.controller = controller
         self.params = params
+        p = controller.params
+        self._ra = float(p.ra)
         if self.chapter == 4:
-            p = controller.params
             self._gamma = float(p.gamma)
-            self._ra = float(p.ra)
             self._kappa_r = float(p.kappa_r)
+            self._epsilon = float(p.epsilon)
 
     def initial_state(self, pose: ArrayLike) -> Any:
         """The controller's initial discrete state at x(0) = pose[:2] (chapter 4: h = x(0),
@@ -477,17 +564,21 @@ class UnicycleController:
 
     def command(self, pose: NDArray[np.float64], q: Any, obs: Observation) -> tuple[float, float]:
         """(ν, ω) for the pose in discrete state q, given the observation at pose[:2]:
-        (4.47)–(4.48), then (chapter 4) the approach gate (module docstring)."""
+        (4.47)–(4.48), then the approach gate and (chapter 4, move-to-target) the progress
+        gate (module docstring)."""
         x = pose[:2]
         theta = float(pose[2])
         ch4 = self.chapter == 4
         nu, omega = velocity_mapping(theta, self.u_mod(x, q, obs), self.params, ch4)
-        if ch4 and obs.k >= 0:
+        horizon = self.params.approach_horizon
+        if obs.k >= 0:
             terms = _gate_terms(x, obs)
             if terms is not None:
-                nu = approach_gate(
-                    nu, omega, theta, terms[0], obs.d - self._ra, self.params.approach_horizon
-                )
+                nu = approach_gate(nu, omega, theta, terms[0], obs.d - self._ra, horizon)
+        if ch4 and q.m == 0:
+            nu = progress_gate(
+                nu, omega, theta, x, math.hypot(*q.hit_point), self._epsilon, horizon
+            )
         return (nu, omega)
 
     def step(
