@@ -43,6 +43,12 @@ class ClosedLoop:
         self._key: tuple[float, ...] | None = None
         self._obs: Any = None
 
+    def new_scan(self) -> None:
+        """Forget the cached observation: the next one is a new measurement even at the
+        same x (the sampled-data model calls this at each tick, so a robot standing
+        still scans again, with new noise, as a real one does)."""
+        self._obs = None
+
     def observe(self, x: Vec) -> Any:
         """The perception's observation at x (cached for the last x)."""
         key = tuple(x.tolist())
@@ -94,6 +100,10 @@ class UnicycleClosedLoop:
         self._inner = controller.controller
         self._key: tuple[float, ...] | None = None
         self._obs: Any = None
+
+    def new_scan(self) -> None:
+        """Forget the cached observation (see :meth:`ClosedLoop.new_scan`)."""
+        self._obs = None
 
     def observe(self, pose: Vec) -> Any:
         """The perception's observation at pose[:2] (cached for the last pose)."""

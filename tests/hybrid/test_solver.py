@@ -262,3 +262,36 @@ def test_default_step_budget_scales_with_t_max_over_dt() -> None:
 def test_bad_termination_bounds_are_refused(kwargs: dict[str, object]) -> None:
     with pytest.raises(ValueError):
         SolverConfig(**kwargs)  # type: ignore[arg-type]
+
+
+def test_a_robot_standing_still_scans_again_at_every_tick() -> None:
+    """The sampled-data model takes a new measurement at every tick even where the robot
+    has not moved (a still robot's LiDAR keeps scanning, with new noise): the closed
+    loop's observation cache is per tick, not per position."""
+    from typing import Any
+
+    from hybridnav.closed_loop import ClosedLoop
+    from hybridnav.control.baselines import BaselineState, SingleModeController
+    from hybridnav.geometry import Disk
+    from hybridnav.perception.map2d import MapPerception
+    from hybridnav.robots import SingleIntegrator
+    from hybridnav.world import World
+
+    class Still(SingleModeController):
+        def flow(self, x: Any, q: Any, obs: Any) -> tuple[float, float]:
+            return (0.0, 0.0)
+
+    class Counted:
+        def __init__(self, inner: MapPerception) -> None:
+            self.inner, self.scans = inner, 0
+
+        def observe(self, x: Any) -> Any:
+            self.scans += 1
+            return self.inner.observe(x)
+
+    perception = Counted(MapPerception(World((Disk((3.0, 0.0), 1.0),))))
+    system = ClosedLoop(Still(), perception, SingleIntegrator(None))  # type: ignore[arg-type]
+    cfg = SolverConfig(t_max=1.0, dt=0.01, control_period=0.1, stall_window=None)
+    sol = simulate(system, np.array([1.0, 1.0]), BaselineState(), cfg, lambda x: (1.0, None))
+    assert np.all(sol.arc.x == [1.0, 1.0])
+    assert perception.scans == 10  # the first tick's scan, then one per later tick

@@ -425,6 +425,7 @@ def simulate_sampled(
     termination = "t_max"
     next_report = 0.0
     u = system.control(x, q)
+    new_scan = getattr(system, "new_scan", None)
     clearance, stop = monitor(x)
     stall = _stall_detector(cfg, x)
     wall_deadline = wall0 + cfg.max_wall_time
@@ -446,6 +447,8 @@ def simulate_sampled(
             termination = "max_wall_time"
             break
         # -- the tick: jump while in the jump set, then compute and hold u -------------
+        if tick > 0 and new_scan is not None:
+            new_scan()  # a robot that stood still scans again: new noise, new dropouts
         consecutive = 0
         zeno = False
         while system.in_jump_set(x, q):
