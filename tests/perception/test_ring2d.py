@@ -12,11 +12,13 @@ from numpy.typing import NDArray
 
 from hybridnav.geometry import Box, Polygon, Scene2D
 from hybridnav.geometry.reshaping import reshape
+from hybridnav.perception.base import Observation
 from hybridnav.perception.reshaped2d import ReshapedMapPerception
 from hybridnav.perception.ring2d import (
     RingScanPerception,
     _exhaustive,
     _ring_center_kernel,
+    corner_allowance,
     ring_center,
 )
 from hybridnav.perception.scan2d import ScanPerception
@@ -43,7 +45,15 @@ def test_single_contact_is_the_raw_scan_answer() -> None:
     assert status == 1 and contacts == 1
     assert c == pytest.approx((1.8, 0.7), abs=1e-9)
     raw = ScanPerception(0.3, 0.1, 0.3).observe_scan(scan, x)
-    assert PER.observe_scan(scan, x) == raw
+    assert_raw_answer(PER.observe_scan(scan, x), raw)
+
+
+def assert_raw_answer(obs: Observation, raw: Observation) -> None:
+    """obs is the raw scan's answer, but for seg_d lowered by at most the resolution
+    allowance ℓ at ra + γ = 0.7 m (ring2d, "Decision (resolution)")."""
+    assert obs._replace(seg_d=raw.seg_d) == raw
+    allowance = corner_allowance(0.7, LIDAR.angle_increment, PER.corner_angle)
+    assert raw.seg_d - allowance <= obs.seg_d <= raw.seg_d
 
 
 def test_wedged_ring_in_a_corner() -> None:
@@ -144,7 +154,7 @@ def test_gap_narrower_than_the_ring_gives_the_raw_answer() -> None:
     _, _, status = ring_center(scan, x, 0.7)
     assert status == 3
     raw = ScanPerception(0.3, 0.1, 0.3).observe_scan(scan, x)
-    assert PER.observe_scan(scan, x) == raw
+    assert_raw_answer(PER.observe_scan(scan, x), raw)
 
 
 def _reference_center(

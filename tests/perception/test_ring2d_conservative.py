@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from hybridnav.geometry import Polygon
-from hybridnav.perception.ring2d import RingScanPerception
+from hybridnav.perception.ring2d import RingScanPerception, corner_allowance
 from hybridnav.perception.scan2d import ScanPerception
 from hybridnav.sensors.lidar2d import Lidar2D
 from hybridnav.world import World
@@ -46,9 +46,14 @@ def test_smoothed_ring_distances_are_the_smaller_of_smoothed_and_raw() -> None:
     assert bias_smoothed > 0.02 and bias_ring < 7e-3, (bias_smoothed, bias_ring)
 
 
-def test_without_smoothing_the_ring_reading_is_unchanged() -> None:
+def test_without_smoothing_the_ring_reading_is_the_raw_one() -> None:
+    """d and Π are the raw scan's; seg_d is lowered by at most the resolution allowance
+    at ra + γ (ring2d, "Decision (resolution)")."""
     ring = RingScanPerception(0.2, 0.1, 0.25)
     raw = ScanPerception(0.2, 0.1, 0.25)
     x = np.array([-1.0, -0.1])
     scan = LIDAR.scan(WEDGE.scene, x)
-    assert ring.observe_scan(scan, x) == raw.observe_scan(scan, x)
+    o, r = ring.observe_scan(scan, x), raw.observe_scan(scan, x)
+    assert o._replace(seg_d=r.seg_d) == r
+    allowance = corner_allowance(0.55, LIDAR.angle_increment, ring.corner_angle)
+    assert r.seg_d - allowance <= o.seg_d <= r.seg_d

@@ -72,6 +72,7 @@ from hybridnav.errors import ParameterError
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.hybrid.solver import SolverConfig
 from hybridnav.perception.base import Observation, Perception2D
+from hybridnav.perception.ring2d import DEFAULT_CORNER_ANGLE
 from hybridnav.world import World
 
 LANDING_MARGIN = 1e-6
@@ -116,6 +117,10 @@ class Nonconvex2DParams:
     (Algorithm 4, the default from a LiDAR)."""
     reshaped: ReshapedWorld | None = field(default=None, compare=False, repr=False)
     """M(O_W, α) of the world these parameters were derived for (map-based perception)."""
+    corner_angle: float = DEFAULT_CORNER_ANGLE
+    """φ_min (degrees): the smallest interior angle of a convex obstacle corner, for the
+    scan's resolution allowance (perception/ring2d.py, "Decision (resolution)"); the
+    loader derives it from the world (:func:`smallest_corner_angle`).  Unused from a map."""
 
     @property
     def ra(self) -> float:
@@ -521,7 +526,33 @@ def params_for_start(
         max_jumps=max_jumps,
         band_exit=str(band_exit),
         reshaped=reshaped,
+        corner_angle=smallest_corner_angle(world),
     )
+
+
+def smallest_corner_angle(world: World) -> float:
+    """φ_min (degrees, at most 180): the smallest interior angle of a convex corner of the
+    obstacles — of a polygon or box, and of O_0 at a reflex vertex of a polygonal
+    workspace.  Curved obstacles have none.  The resolution allowance of the scan
+    perception covers corners down to this angle (perception/ring2d.py)."""
+    smallest = 180.0
+    rings: list[tuple[NDArray[np.float64], float]] = [
+        (np.asarray(o.vertex_array, dtype=np.float64), 1.0)
+        for o in world.obstacles
+        if hasattr(o, "vertex_array")
+    ]
+    if world.workspace is not None:
+        rings.append((np.asarray(world.workspace.vertex_array, dtype=np.float64), -1.0))
+    for v, side in rings:
+        a = v - np.roll(v, 1, axis=0)  # edge into each vertex (counter-clockwise)
+        b = np.roll(v, -1, axis=0) - v  # edge out of it
+        cross = side * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+        dot = a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]
+        turn = np.arctan2(np.abs(cross), dot)  # the exterior angle at the vertex
+        convex = cross > 0.0
+        if np.any(convex):
+            smallest = min(smallest, float(np.degrees(np.pi - np.max(turn[convex]))))
+    return smallest
 
 
 def check_admissible(
@@ -655,7 +686,11 @@ def scan_perception(params: Nonconvex2DParams, smoothing_beams: int = 1) -> Any:
     from hybridnav.perception.ring2d import RingScanPerception
 
     return RingScanPerception(
-        params.r, params.rs, params.gamma, smoothing_beams=smoothing_beams
+        params.r,
+        params.rs,
+        params.gamma,
+        smoothing_beams=smoothing_beams,
+        corner_angle=params.corner_angle,
     )
 
 

@@ -53,9 +53,77 @@ scan's: the raw returns have no corner bias, and their noise lowers their minimu
 extreme value, about −1σ to −2σ), so every test errs towards "closer": towards a
 landing, which Theorem 4.1 tolerates (h ← x, and the next exit still needs ε progress),
 and towards a band level a little farther out.  Π (the direction of f) stays smoothed.
-What remains is the scan's resolution: a convex tip of angle φ that falls between two
-beams at range ρ is missed by up to ρΔθ/(2 tan(φ/2)) (6.5 mm at 0.35 m, 1°, φ = 53°);
-no processing of the returns recovers it.
+
+**Decision (resolution)**: a convex corner that falls between two beams is closer to
+everything than the returns say, and no processing of the returns recovers it (a tip of
+angle φ pointing at the robot is missed by up to ρΔθ/(2 tan(φ/2)) in range).  In the
+cert-ch4-lidar campaign (10,000 worlds) one run passed a star's 43° tip 2.1 mm inside rs
+in move-to-target: the tip lay 0.28 of a beam past the last return on its face, seg_d
+read 0.4023 against a true 0.3979 < ra, so the straight path counted as free and the
+robot never landed.  seg_d is therefore lowered by a bound on what a corner between
+beams can hide.  *Bound*: let c be a convex corner of interior angle φ between two valid
+beams i, j whose bearings differ by Δ (Δθ, or a multiple across dropped beams), at range
+ρ_c.  The sector between the beams is w ≤ 2ρ_c sin(Δ/2) wide at c, and the wedge of the
+obstacle at c, of angle φ, meets one of the two beam lines within w/sin φ' of c,
+φ' = min(φ, 90°) (the nearer crossing is farthest when one edge runs along a beam).
+The beam that meets the wedge returns that point (the first obstacle point on it), so
+min(‖c − q_i‖, ‖c − q_j‖) ≤ ℓ, and with ρ_c ≤ ρ + ℓ (which also covers the beams'
+divergence between c and the crossing),
+
+    ℓ = ρ a / (1 − a),  a = 2 sin(Δ/2) / sin φ'   (+∞ when a ≥ 1)
+
+(:func:`corner_allowance`; ℓ ≈ ρΔθ for right angles, 2ρΔθ at 30°: 8.7 mm and 17 mm at
+0.5 m, 1°).  Any distance d(·, S) is 1-Lipschitz, so d(c, Ls(x, 0)) ≥
+min_i (d(q_i, Ls(x, 0)) − ℓ_i), ℓ_i for the wider of the two angular gaps from beam i to
+its neighbouring beams that are not dropped; seg_d is the smaller of that and the
+returns' own value.  (A brute-force check of this inequality — wedges of 15° to 170° at
+random orientations between beams 0.5° to 2° apart, random straight paths, 480,000
+cases — never found the path closer to c than the bound; the hypothesis test in
+``tests/perception/test_ring2d_resolution.py`` checks the kernel the same way.)
+*Assumption* (of the environment, not checkable from one scan): every convex corner has
+an interior angle ≥ φ_min = ``corner_angle``, its two edges are longer than ℓ, and no
+other part of an obstacle lies within ℓ of it.  The scenario
+loader takes φ_min from the world (its smallest convex corner:
+:func:`hybridnav.control.nonconvex2d.smallest_corner_angle`); without a world (the ROS
+node) it is :data:`DEFAULT_CORNER_ANGLE`.  *Reach*: the allowance is applied to the
+returns within ra + γ of x only (the plain seg_d covers the others, so far from corners
+the reading is the returns' bit for bit).  That is enough for the landing it protects: a
+straight path that passes a corner c less than ra away brings the robot from far to
+‖x − c‖ < ra, at most one control step s per tick, and with s < γs − ℓ(ra + γs) some
+tick has ra ≤ ‖x − c‖ ≤ ra + γs − ℓ, where d ≤ ra + γs (J_0's layer) and the corner's
+returns lie within ra + γs ≤ ra + γ: seg_d < ra there, the path counts as blocked.
+(That step condition is not a load-time rule yet: the loader's sensing check does not
+see the beam spacing.  At the campaign settings, 5 cm per tick, γs = 0.1, φ = 28°,
+1°: 5 cm < 6 cm; across a dropped beam at the tip the margin is gone for that tick.)
+The allowance is geometric, for exact ranges; noise is the layer rules' (γs and
+γ − γs > 2σ) and the raw minimum's (biased low).  Only seg_d changes, not d: from d the
+robot only decides the layer it lands in and the band level, where γs ≫ ℓ.  Also read
+by the unicycle (the same perception), for whom seg_d feeds the same sets.
+
+**Certificate (vr)**.  SPEC §2 takes vr = ra + γ, and the loader keeps γ < α − ra, so
+vr < α.  What that radius certifies: *under Assumption 4.2 the ring never cuts into an
+obstacle*.  Assumption 4.2 (Lemma 4.1) says that every point less than α from O^M has
+a unique closest point on O^M, i.e. O^M has reach ≥ α.  Let x be less than α from O^M,
+Π = Π(x, O^M) and n = (x − Π)/‖x − Π‖.  For every t < α, Π is the unique closest point
+of p_t = Π + t n (a point on the normal segment within the reach projects back to its
+foot, Federer's reach theorem), so d(p_t, O^M) = t: the open disk B°_t(p_t) misses O^M,
+and O_W ⊂ O^M (the closing is extensive).  With t = vr, the ring ∂B_vr(c),
+c = Π + vr n (4.40), (4.42), encloses no obstacle point, and where the closing left the
+boundary unchanged (Π(x, O_W) = Π(x, O^M)) this is the ring (4.42) that the kernel finds
+with a single contact (status 1), up to the scan's discretisation.  The bound is sharp:
+tangent to a fillet of the closing (radius α) a disk of radius vr > α reaches past the
+fillet's centre into the walls of the corner it fills, by (vr − α)(1 − 1/√2) at a right
+angle.  Both are checked on generated worlds
+that pass the loader's Assumption-4.2 check
+(:func:`hybridnav.geometry.admissibility.check_assumption_4_2`):
+``tests/perception/test_ring2d_certificate.py``.  *From a LiDAR the assumption cannot
+be checked* (the map is unknown, and the loader does not require it for a LiDAR
+scenario: ``require_assumption_4_2: false``), and the controller does not rely on it:
+the ring is placed at c* = Π(x, C), C = {c : every return ≥ vr − tol from c}, so it
+keeps off every return by construction (wedged against several where the tangent ring
+would cut one, status 2), and from the true obstacles by at least vr − tol − ℓ(2vr) (ℓ
+the resolution allowance above); where no ring fits (a gap narrower than 2vr, status
+3) the raw answer is used.
 """
 
 from __future__ import annotations
@@ -68,12 +136,102 @@ from numba import njit
 from numpy.typing import NDArray
 
 from hybridnav.perception.base import Observation
-from hybridnav.perception.scan2d import ScanPerception
+from hybridnav.perception.scan2d import ScanPerception, _segment_core, is_full_circle
 from hybridnav.sensors.scan import LaserScan
 
-__all__ = ["RingScanPerception", "ring_center"]
+__all__ = ["DEFAULT_CORNER_ANGLE", "RingScanPerception", "corner_allowance", "ring_center"]
 
 _TWO_PI = 2.0 * math.pi
+
+DEFAULT_CORNER_ANGLE = 25.0
+"""φ_min (degrees) when nothing else is declared: the smallest interior angle of a convex
+obstacle corner the resolution allowance covers (the generated star worlds' tips are
+≥ 28°; right-angled rooms need only 90°).  The scenario loader derives it from the world
+(:func:`hybridnav.control.nonconvex2d.smallest_corner_angle`)."""
+
+
+def corner_allowance(rho: float, gap_angle: float, corner_angle: float) -> float:
+    """ℓ(ρ): how much closer than the returns an unseen convex corner can be.
+
+    A corner c of interior angle φ that lies between two valid beams whose bearings
+    differ by Δ (= Δθ, or a multiple across dropped beams), at range ρ_c, is within
+    ``ℓ = w / sin φ'`` of the return of one of the two beams, with w = 2ρ_c sin(Δ/2) the
+    width of the sector at c and φ' = min(φ, 90°) (module docstring, "Decision
+    (resolution)"); with ρ_c ≤ ρ + ℓ for the beam's range ρ this is
+    ``ℓ = ρ a / (1 − a)``, a = 2 sin(Δ/2)/sin φ', and +inf when a ≥ 1 (the scan cannot
+    resolve such a corner).  Every distance d(q, S) is 1-Lipschitz in q, so
+    d(c, S) ≥ min(d(q_i, S), d(q_j, S)) − ℓ.
+    """
+    phi = math.radians(min(float(corner_angle), 90.0))
+    a = 2.0 * math.sin(0.5 * gap_angle) / math.sin(phi)
+    if not a < 1.0:
+        return math.inf
+    return rho * a / (1.0 - a)
+
+
+@njit(cache=True)
+def _corner_segment_distance(
+    ranges: NDArray[np.float64],
+    angle_min: float,
+    inc: float,
+    rmin: float,
+    rmax: float,
+    x1: float,
+    x2: float,
+    heading: float,
+    gap: float,
+    full: bool,
+    sin_phi: float,
+    reach: float,
+) -> float:
+    """min over the returns q_i of the nearest scan segment of d(q_i, Ls(x, 0)) − ℓ_i: a
+    lower bound on d(Ls(x, 0), O_k) that covers a convex corner between two beams
+    (:func:`corner_allowance`; ℓ_i from the wider of the two angular gaps from beam i to
+    the neighbouring beams that are not dropped), over the returns within ``reach`` of x
+    (the plain seg_d covers the others).  inf without such returns."""
+    n = ranges.shape[0]
+    labels = np.empty(n, dtype=np.int64)
+    starts = np.empty(n + 1, dtype=np.int64)
+    _nseg, istar, _d = _segment_core(ranges, inc, rmin, rmax, gap, full, labels, starts)
+    if istar < 0:
+        return math.inf
+    k = labels[istar]
+    xx = x1 * x1 + x2 * x2
+    best = math.inf
+    for i in range(n):
+        if labels[i] != k:
+            continue
+        r = ranges[i]
+        if r > reach:
+            continue  # the plain seg_d of the scan covers it
+        th = heading + angle_min + i * inc
+        qx = x1 + r * math.cos(th)
+        qy = x2 + r * math.sin(th)
+        t = 1.0
+        if xx > 0.0:
+            t = ((x1 - qx) * x1 + (x2 - qy) * x2) / xx
+            t = min(max(t, 0.0), 1.0)
+        dq = math.hypot(qx - (1.0 - t) * x1, qy - (1.0 - t) * x2)
+        # the beam gap (in beams) to the nearest beam on each side that is not dropped
+        # (a return or a beam that saw nothing; NaN and below range_min are dropped)
+        wide = 1
+        for side in (-1, 1):
+            m = 1
+            while m < n:
+                j = i + side * m
+                if j < 0 or j >= n:
+                    if not full:
+                        break
+                    j %= n
+                if ranges[j] >= rmin:
+                    break
+                m += 1
+            wide = max(wide, m)
+        a = 2.0 * math.sin(0.5 * min(wide * inc, math.pi)) / sin_phi
+        if not a < 1.0:
+            return -math.inf
+        best = min(best, dq - r * a / (1.0 - a))
+    return best
 
 
 @njit(cache=True)
@@ -723,12 +881,19 @@ class RingScanPerception(ScanPerception):
     """
 
     ring_radius: float | None = None
+    corner_angle: float = DEFAULT_CORNER_ANGLE
+    """φ_min (degrees): the smallest interior angle of a convex obstacle corner; seg_d is
+    lowered by the resolution allowance :func:`corner_allowance` for it (module
+    docstring, "Decision (resolution)")."""
 
     _unsmoothed: ScanPerception = field(init=False, repr=False, compare=False)
     """This perception's chapter-3 part without smoothing (the conservative d, seg_d)."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        phi = self.corner_angle
+        if isinstance(phi, bool) or not (isinstance(phi, int | float) and 0.0 < phi <= 180.0):
+            raise ValueError(f"corner_angle must be a number in (0, 180] degrees, got {phi!r}")
         plain = ScanPerception(
             self.radius,
             self.safety_margin,
@@ -756,6 +921,22 @@ class RingScanPerception(ScanPerception):
         if self.smoothing_beams > 1 and raw.k >= 0:
             plain = ScanPerception.observe_scan(self._unsmoothed, scan, x, heading)
             raw = raw._replace(d=min(raw.d, plain.d), seg_d=min(raw.seg_d, plain.seg_d))
+        if raw.k >= 0:
+            corner = _corner_segment_distance(
+                np.ascontiguousarray(scan.ranges, dtype=np.float64),
+                scan.angle_min,
+                scan.angle_increment,
+                scan.range_min,
+                scan.range_max,
+                float(x[0]),
+                float(x[1]),
+                float(heading),
+                self.gap,
+                bool(is_full_circle(scan)),
+                math.sin(math.radians(min(float(self.corner_angle), 90.0))),
+                self.ra + self.gamma,
+            )
+            raw = raw._replace(seg_d=min(raw.seg_d, corner))
         vr = self.vr
         if raw.k < 0 or not raw.d < vr:
             return raw
