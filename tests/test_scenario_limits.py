@@ -502,3 +502,26 @@ def test_widest_likely_gap() -> None:
         k = _widest_likely_gap(n, p)
         assert n * p**k <= GAP_PROBABILITY_PER_SCAN < n * p ** (k - 1)
     assert _widest_likely_gap(360.0, 0.0) == 0
+
+
+def test_chapter_4_lidar_step_beside_a_corner_between_beams() -> None:
+    """fig4-16 (corners of 90°) with 4° beams at 10 Hz: the corner allowance ℓ(ra + γs)
+    = 0.0375 m leaves γs − ℓ = 0.0625 m of the landing layer.  0.8 m/s (0.08 m a period,
+    which the layer rule min(γs, γ − γs) = 0.1 m accepts) is refused with the speed that
+    passes; 0.5 m/s loads.  15° beams cannot resolve the corner within γs at all."""
+    def edit(resolution: float, speed: float | None) -> Callable[[Doc], None]:
+        def apply(doc: Doc) -> None:
+            doc["sensing"]["resolution_deg"] = resolution
+            doc["simulation"]["control_rate"] = 10.0
+            if speed is not None:
+                doc["robot"]["max_speed"] = speed
+
+        return apply
+
+    err = refusal(changed("fig4-16", edit(4.0, 0.8)))
+    assert err.key == "simulation.control_rate" and "convex corner" in err.rule, err
+    best = float(err.rule.split("robot.max_speed below ")[1].split(" m/s")[0])
+    assert 0.5 < best < 0.8
+    assert load_scenario_text(changed("fig4-16", edit(4.0, 0.5))).max_speed == 0.5
+    err = refusal(changed("fig4-16", edit(15.0, 0.5)))
+    assert err.key == "sensing.resolution_deg" and "cannot resolve a convex corner" in err.rule

@@ -1959,6 +1959,15 @@ def _controller_check(
                 )
             if sensing.range is not None and fam.sensing_check is not None:
                 fam.sensing_check(p, sensing.range)
+            if sensing.type == "lidar" and len(x0) == 2 and fam.lidar_check is not None:
+                fam.lidar_check(
+                    p,
+                    world,
+                    centered,
+                    simulation.control_rate,
+                    max_speed,
+                    sensing.resolution_deg or _DEFAULT_RES_2D,
+                )
             if gamma is not None:
                 bad = dropout_gap_check(sensing, len(x0), p.ra, gamma)
                 if bad is not None:

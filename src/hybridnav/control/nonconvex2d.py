@@ -647,6 +647,50 @@ def sampled_data_check(
         )
 
 
+def corner_step_check(
+    params: Nonconvex2DParams,
+    world: World,
+    starts: Sequence[Sequence[float]],
+    control_rate: float | None,
+    max_speed: float | None,
+    resolution_deg: float,
+) -> None:
+    """From a LiDAR in the sampled-data model: a landing beside a convex corner between
+    beams must still come before D_ra.  The straight path's distance is lowered by the
+    corner allowance ℓ (perception/ring2d.py, :func:`corner_allowance`), so the robot
+    lands up to ℓ(ra + γs) late within the landing layer: a control step must stay below
+    γs − ℓ(ra + γs).  Raises ParameterError naming the key to change."""
+    from hybridnav.perception.ring2d import corner_allowance
+
+    ell = corner_allowance(
+        params.ra + params.gamma_s, math.radians(resolution_deg), params.corner_angle
+    )
+    if not ell < params.gamma_s:
+        raise ParameterError(
+            "sensing.resolution_deg",
+            f"beams {resolution_deg:g}° apart cannot resolve a convex corner of "
+            f"{params.corner_angle:.3g}° (the world's sharpest) within the landing layer "
+            f"γs = {params.gamma_s:.3g} m at ra + γs = {params.ra + params.gamma_s:.3g} m "
+            f"(the allowance is {ell:.3g} m): finer beams or a wider gamma_s",
+        )
+    if control_rate is None:
+        return
+    v = worst_case_speed(params, starts)
+    if max_speed is not None:
+        v = min(v, max_speed)
+    step = v / control_rate
+    limit = params.gamma_s - ell
+    if not step < limit:
+        raise ParameterError(
+            "simulation.control_rate",
+            f"the robot can move {step:.3g} m per control period ({v:.3g} m/s at "
+            f"{control_rate:g} Hz), not below γs − ℓ = {params.gamma_s:.3g} − {ell:.3g} m, "
+            "the landing layer left beside a convex corner between beams "
+            f"{resolution_deg:g}° apart: raise control_rate above {v / limit:.3g} Hz or set "
+            f"robot.max_speed below {limit * control_rate:.3g} m/s",
+        )
+
+
 NOISE_FACTOR = 2.0
 """The layers must exceed NOISE_FACTOR·σ of the range noise (as §3.6 asks in chapter 3)."""
 

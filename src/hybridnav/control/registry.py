@@ -67,6 +67,13 @@ class ControllerFamily:
     map_perception: Callable[[Any, Any], Any] | None = None
     """(world, params) -> the map-based perception the controller reads; None: the
     world's exact map (chapter 4 reads the reshaped map M(O_W, α) instead)."""
+    lidar_check: (
+        Callable[[Any, Any, Sequence[Sequence[float]], float | None, float | None, float], None]
+        | None
+    ) = None
+    """(params, world, starts, control_rate, max_speed, beam spacing in degrees) -> None;
+    raises ParameterError when a 2D LiDAR's beams are too coarse for the controller at
+    that rate (chapter 4: a convex corner between beams)."""
     keys: tuple[Key, ...] = ()
     """The scenario keys of the type (``controller.<key>``, ``safety_margin`` included),
     declared once in the family's module: the loader's key model, the JSON schema,
@@ -157,6 +164,7 @@ def nonconvex2d_family() -> ControllerFamily:
         scan_perception=nonconvex2d.scan_perception,
         sensing_check=nonconvex2d.sensing_check,
         map_perception=_reshaped_map,
+        lidar_check=nonconvex2d.corner_step_check,
         keys=nonconvex2d.KEYS,
         unicycle=True,
         summary="chapter 4: non-convex obstacles in the plane, reshaped (Algorithms 3–4)",
