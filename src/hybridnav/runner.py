@@ -364,28 +364,21 @@ def run_scenario(
                 progress(i + min(t / sim.t_max, 1.0), float(n))
 
         if scenario.model == "unicycle":
-            run = run_unicycle_start(
-                setup.family,
-                scenario.world,
-                setup.params,
-                setup.start,
-                heading=scenario.heading,
-                unicycle=scenario.unicycle,
-                perception=setup.perception,
-                progress=report,
-                **setup.run_options,
-            )
+            start_fn: Callable[..., RunResult] = run_unicycle_start
+            model = {"heading": scenario.heading, "unicycle": scenario.unicycle}
         else:
-            run = run_family_start(
-                setup.family,
-                scenario.world,
-                setup.params,
-                setup.start,
-                max_speed=scenario.max_speed,
-                perception=setup.perception,
-                progress=report,
-                **setup.run_options,
-            )
+            start_fn = run_family_start
+            model = {"max_speed": scenario.max_speed}
+        run = start_fn(
+            setup.family,
+            scenario.world,
+            setup.params,
+            setup.start,
+            perception=setup.perception,
+            progress=report,
+            **model,
+            **setup.run_options,
+        )
         runs.append(run)
         if progress is not None:
             progress(float(i + 1), float(n))

@@ -1921,6 +1921,7 @@ def parameter_error_to_scenario_error(
 
 def _controller_check(
     ctype: str,
+    dim: int,
     world: Any,
     radius: float,
     safety_margin: float | None,
@@ -1933,9 +1934,11 @@ def _controller_check(
     max_speed: float | None,
     unicycle: Any = None,
 ) -> tuple[float, tuple[Any, ...]]:
-    """Run the controller's parameter rules for every start (and, for the sampled-data
-    model, the control-period rule of SPEC §5); returns the rs used and the parameters of
-    every start."""
+    """The rules between the keys, the world and the starts, once everything is built:
+    the controller's parameter rules for every start (for the sampled-data model the
+    control-period rule of SPEC §5, the noise, sensing and unicycle rules), the beam
+    spacing (:func:`beam_gap_check`) and chapter 5's exit margin.  Returns the rs used
+    and the parameters of every start."""
     from hybridnav.control.registry import family
 
     fam = family(ctype)
@@ -1983,6 +1986,15 @@ def _controller_check(
         rs = p.rs
         derived.append(p)
     assert rs is not None
+    gap = beam_gap_check(sensing, dim, radius + rs)
+    if gap is not None:
+        key = "resolution_deg"
+        if dim == 3 and (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) > (
+            sensing.resolution_deg or _DEFAULT_RES_3D
+        ):
+            key = "elevation_resolution_deg"
+        raise chk.error(("sensing", key), gap)
+    _ch5_landing_bound_check(ctype, dim, derived[0], sensing, chk)
     return float(rs), tuple(derived)
 
 
@@ -2008,48 +2020,13 @@ def _ch5_landing_bound_check(
         raise chk.error(("sensing", bad[0]), bad[1])
 
 
-def _rules_of_a_built_scenario(
-    ctype: str,
-    dim: int,
-    world: Any,
-    radius: float,
-    safety_margin: float | None,
-    params: Mapping[str, Any],
-    centered: Sequence[tuple[float, ...]],
-    start_keys: Sequence[tuple[str | int, ...]],
-    chk: _Checker,
-    sensing: SensingSpec,
-    simulation: SimulationSpec,
-    max_speed: float | None,
-    unicycle: Any,
-) -> tuple[float, tuple[Any, ...]]:
-    """The rules between the keys, the world and the starts, once everything is built:
-    the controller's for every start (:func:`_controller_check`), the beam spacing
-    (:func:`beam_gap_check`) and chapter 5's exit margin.  Returns rs and the parameters
-    of every start."""
-    rs, start_params = _controller_check(
-        ctype, world, radius, safety_margin, params, centered, start_keys, chk, sensing,
-        simulation, max_speed, unicycle,
-    )
-    gap = beam_gap_check(sensing, dim, radius + rs)
-    if gap is not None:
-        key = "resolution_deg"
-        if dim == 3 and (sensing.elevation_resolution_deg or _DEFAULT_RES_3D) > (
-            sensing.resolution_deg or _DEFAULT_RES_3D
-        ):
-            key = "elevation_resolution_deg"
-        raise chk.error(("sensing", key), gap)
-    _ch5_landing_bound_check(ctype, dim, start_params[0], sensing, chk)
-    return rs, start_params
-
-
 def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:
     """The loader's rules between keys, world and starts, on a scenario built in code (a
     campaign's run): raises :class:`~hybridnav.errors.ScenarioError` naming the scenario
     key, as the loader does; returns rs and the parameters of every start.  The rules on
     the file's text and magnitudes are the loader's alone."""
     given = None if math.isnan(scenario.safety_margin) else scenario.safety_margin
-    return _rules_of_a_built_scenario(
+    return _controller_check(
         scenario.controller_type,
         scenario.dimension,
         scenario.world,
@@ -2113,7 +2090,7 @@ def _scenario(
     max_speed = unicycle.max_speed if unicycle is not None else doc.robot.max_speed
     _check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
-    rs, start_params = _rules_of_a_built_scenario(
+    rs, start_params = _controller_check(
         doc.controller.type,
         dim,
         world,
