@@ -59,7 +59,7 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
-from hybridnav.control.keys import Key, check_unique
+from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Sphere
 from hybridnav.hybrid.solver import SolverConfig
@@ -508,23 +508,6 @@ def sampled_data_check(
 
 # -- parameters from the world: the thesis's rules ----------------------------------------
 
-
-CONTROLLER_KEYS = frozenset(
-    {
-        "safety_margin",
-        "gamma",
-        "gamma_s",
-        "gamma_a",
-        "epsilon",
-        "kappa_s",
-        "kappa_r",
-        "dwell_time",
-        "max_jumps",
-    }
-)
-"""The scenario keys of ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d``."""
-
-
 def check_world(world: World, radius: float, family_name: str = "hybrid_convex_3d") -> None:
     """A 3D world, Assumption 5.1 and d(0, O_W) > r; raises ParameterError naming the rule.
 
@@ -911,3 +894,6 @@ KEYS = check_unique(
 )
 """The scenario keys of ``type: hybrid_convex_3d`` and ``hybrid_sphere_3d`` (besides
 ``type``), declared once."""
+
+CONTROLLER_KEYS = key_names(KEYS)
+"""Their names."""

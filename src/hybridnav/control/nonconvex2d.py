@@ -67,7 +67,7 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
-from hybridnav.control.keys import Key, check_unique
+from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.hybrid.solver import SolverConfig
@@ -344,26 +344,6 @@ def solver_config(params: Nonconvex2DParams, t_max: float, dt: float) -> SolverC
 
 
 # -- parameters from the world: the thesis's rules ----------------------------------------
-
-CONTROLLER_KEYS = frozenset(
-    {
-        "safety_margin",
-        "alpha",
-        "gamma",
-        "gamma_s",
-        "beta",
-        "require_assumption_4_2",
-        "kappa_s",
-        "kappa_r",
-        "epsilon",
-        "delta",
-        "direction",
-        "dwell_time",
-        "max_jumps",
-        "band_exit",
-    }
-)
-"""The scenario keys of ``type: hybrid_nonconvex_2d`` (besides ``type``)."""
 
 DEFAULT_SAFETY_MARGIN = 0.1
 """rs when the file gives none: the thesis's value in every chapter-4 simulation."""
@@ -932,3 +912,6 @@ KEYS = check_unique(
     ),
 )
 """The scenario keys of ``type: hybrid_nonconvex_2d`` (besides ``type``), declared once."""
+
+CONTROLLER_KEYS = key_names(KEYS)
+"""Their names."""
