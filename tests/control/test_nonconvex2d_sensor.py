@@ -130,7 +130,9 @@ def _u_trap_from_lidar() -> list[RunResult]:
         "seed": 0,
     }
     d["simulation"].update({"control_rate": 10.0, "t_max": 120.0})
-    d["robot"]["max_speed"] = 0.99  # the loader accepts < min(γs, γ − γs)·10 Hz = 1 m/s
+    # the loader accepts below (γs − ℓ)·10 Hz = 0.911 m/s: the layer rule min(γs, γ − γs)
+    # less the corner allowance ℓ(ra + γs) of 1° beams at the U's 90° corners
+    d["robot"]["max_speed"] = 0.9
     return list(run_scenario(parse_scenario(yaml.safe_dump(d), "u-trap-lidar.yaml")).runs)
 
 
