@@ -132,15 +132,10 @@ def run_physics_start(
     progress: Callable[[float], None] | None = None,
 ) -> PhysicsRun:
     """The physics run of start ``index`` of a scenario (see the module docstring)."""
+    from hybridnav.assembly import lidar_2d, start_params
+
     check_runnable(scenario)
     sens = scenario.sensing
-    assert sens.range is not None
-    lidar = Lidar2D(
-        range=sens.range,
-        resolution_deg=sens.resolution_deg if sens.resolution_deg is not None else 1.0,
-        noise_std=sens.noise_std,
-        dropout=sens.dropout,
-    )
     return run_in_world(
         scenario.world,
         scenario.starts_centered[index],
@@ -148,9 +143,10 @@ def run_physics_start(
         controller_type=scenario.controller_type,
         overrides=scenario.controller_params,
         safety_margin=scenario.safety_margin,
+        params=start_params(scenario, index),
         robot=robot_of(scenario),
         unicycle=scenario.unicycle,
-        lidar=lidar,
+        lidar=lidar_2d(sens),
         smoothing=sens.smoothing_beams,
         rng=np.random.default_rng([sens.seed, index]),
         config=config if config is not None else physics_config(scenario),
@@ -177,8 +173,12 @@ def run_in_world(
     offset: Sequence[float] = (0.0, 0.0),
     keep_records: bool = True,
     progress: Callable[[float], None] | None = None,
+    params: Any = None,
 ) -> PhysicsRun:
     """One physics run in ``world`` (target frame) from ``start`` with ``heading``.
+
+    ``params``: the family's parameters for the start when the caller has them (a
+    loaded scenario keeps them, :mod:`hybridnav.assembly`); None derives them here.
 
     The controller family's parameters are derived for the start from ``overrides`` (the
     scenario's ``controller`` keys; the LiDAR's sensing defaults added) and the robot's
@@ -203,8 +203,9 @@ def run_in_world(
     if fam.dimension != 2:
         raise HybridnavError(f"controller.type: {controller_type} is not a 2D controller")
     given = dict(overrides)
-    fam_overrides = fam.overrides_for(given, "lidar", lidar.noise_std)
-    params = fam.params_for_start(world, rb.radius, safety_margin, fam_overrides, start)
+    if params is None:
+        fam_overrides = fam.overrides_for(given, "lidar", lidar.noise_std)
+        params = fam.params_for_start(world, rb.radius, safety_margin, fam_overrides, start)
     cfg = config if config is not None else PhysicsConfig()
     unicycle_check(params, up, cfg.scan_rate)
     perception = scan_perception_2d(fam, params, smoothing, lidar.noise_std)
