@@ -22,7 +22,7 @@ from hybridnav.campaign.executors import InProcessExecutor, LocalPoolExecutor, a
 from hybridnav.campaign.runner import run_campaign
 from hybridnav.campaign.spec import Campaign, parse_campaign
 from hybridnav.campaign.store import read_rows
-from hybridnav.control.registry import FAMILY_NAMES
+from hybridnav.control.registry import family_names
 
 EXTENT = 8.0
 CONTROLLERS: list[dict[str, object]] = [
@@ -66,8 +66,8 @@ def timed(c: Campaign, out: Path, executor: object, chunk_size: int) -> float:
 
 
 def main() -> None:
-    ctrls = [c for c in CONTROLLERS if c["type"] in FAMILY_NAMES]
-    missing = [str(c["type"]) for c in CONTROLLERS if c["type"] not in FAMILY_NAMES]
+    ctrls = [c for c in CONTROLLERS if c["type"] in family_names()]
+    missing = [str(c["type"]) for c in CONTROLLERS if c["type"] not in family_names()]
     print(f"cores available: {available_cores()}")
     if missing:
         print(f"not registered in this version (skipped): {', '.join(missing)}")

@@ -313,17 +313,6 @@ def _point_keys(ctype: str) -> frozenset[str]:
     return frozenset(k.name for k in controller_keys(ctype) if k.kind == "disk")
 
 
-def __getattr__(name: str) -> Any:
-    """The derived tables under their old names (read lazily: building them imports the
-    controller families)."""
-    if name == "CONTROLLER_TYPES":
-        return controller_types()
-    if name == "CONTROLLER_KEY_MODELS":
-        return types.MappingProxyType({n: controller_key_model(n) for n in controller_types()})
-    if name == "UNICYCLE_CONTROLLERS":
-        return unicycle_controllers()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
 
 class SensingModel(_Model):
     """``sensing``: exact map or a LiDAR model."""
@@ -1936,9 +1925,9 @@ def _controller_check(
 ) -> tuple[float, tuple[Any, ...]]:
     """The rules between the keys, the world and the starts, once everything is built:
     the controller's parameter rules for every start (for the sampled-data model the
-    control-period rule of SPEC §5, the noise, sensing and unicycle rules), the beam
-    spacing (:func:`beam_gap_check`) and chapter 5's exit margin.  Returns the rs used
-    and the parameters of every start."""
+    control-period rule of SPEC §5, the noise, sensing, LiDAR and unicycle rules), the
+    beam spacing (:func:`beam_gap_check`).  Returns the rs used and the parameters of
+    every start."""
     from hybridnav.control.registry import family
 
     fam = family(ctype)
@@ -1962,15 +1951,8 @@ def _controller_check(
                 )
             if sensing.range is not None and fam.sensing_check is not None:
                 fam.sensing_check(p, sensing.range)
-            if sensing.type == "lidar" and len(x0) == 2 and fam.lidar_check is not None:
-                fam.lidar_check(
-                    p,
-                    world,
-                    centered,
-                    simulation.control_rate,
-                    max_speed,
-                    sensing.resolution_deg or _DEFAULT_RES_2D,
-                )
+            if sensing.type == "lidar" and fam.lidar_check is not None:
+                fam.lidar_check(p, world, centered, simulation.control_rate, max_speed, sensing)
             if gamma is not None:
                 bad = dropout_gap_check(sensing, len(x0), p.ra, gamma)
                 if bad is not None:
@@ -1994,30 +1976,7 @@ def _controller_check(
         ):
             key = "elevation_resolution_deg"
         raise chk.error(("sensing", key), gap)
-    _ch5_landing_bound_check(ctype, dim, derived[0], sensing, chk)
     return float(rs), tuple(derived)
-
-
-def _ch5_landing_bound_check(
-    ctype: str, dim: int, p: Any, sensing: SensingSpec, chk: ErrorAt
-) -> None:
-    """Chapter 5 from a 3D lidar: the landing bound must leave room to exit avoidance,
-    e(ra + ϱ*) < ϱ* (:func:`hybridnav.perception.scan3d.exit_margin_check`); ``p`` are
-    the parameters of a start (the layers do not depend on the start)."""
-    if dim != 3 or sensing.type != "lidar" or ctype not in ("hybrid_convex_3d", "hybrid_sphere_3d"):
-        return
-    from hybridnav.perception.scan3d import exit_margin_check
-
-    bad = exit_margin_check(
-        sensing.resolution_deg or _DEFAULT_RES_3D,
-        sensing.elevation_resolution_deg or _DEFAULT_RES_3D,
-        sensing.noise_std,
-        p.ra,
-        p.gamma_s,
-        p.gamma_a,
-    )
-    if bad is not None:
-        raise chk.error(("sensing", bad[0]), bad[1])
 
 
 def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:

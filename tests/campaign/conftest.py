@@ -10,7 +10,7 @@ import matplotlib
 import pytest
 import yaml
 
-from hybridnav.control.registry import FAMILY_NAMES
+from hybridnav.control.registry import family_names
 
 matplotlib.use("Agg")
 
@@ -31,7 +31,7 @@ def make_tiny_spec() -> dict[str, Any]:
         },
     ]
     for b in BASELINES:
-        if b in FAMILY_NAMES:
+        if b in family_names():
             entry: dict[str, Any] = {"type": b}
             if b == "navigation_function":
                 entry["worlds"] = ["disks"]

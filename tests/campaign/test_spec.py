@@ -15,7 +15,7 @@ from hybridnav.campaign.spec import (
     load_campaign,
     parse_campaign,
 )
-from hybridnav.control.registry import FAMILY_NAMES
+from hybridnav.control.registry import family_names
 
 
 def parse(spec: dict[str, Any], **kw: Any) -> Any:
@@ -258,7 +258,7 @@ def _types(name: str) -> set[str]:
 
 @pytest.mark.parametrize("name", [n for n, _ in list_campaigns()])
 def test_shipped_campaigns_load(name: str) -> None:
-    missing = _types(name) - FAMILY_NAMES
+    missing = _types(name) - family_names()
     if missing:
         pytest.skip(f"{name} uses controllers not registered yet: {', '.join(sorted(missing))}")
     c = load_campaign(name)
@@ -269,7 +269,7 @@ def test_shipped_campaigns_load(name: str) -> None:
 def test_the_1000_run_campaign_has_1000_runs_per_controller() -> None:
     from hybridnav.campaign.runner import plan_tasks
 
-    missing = _types("convex2d-1000") - FAMILY_NAMES
+    missing = _types("convex2d-1000") - family_names()
     if missing:
         pytest.skip(f"controllers not registered yet: {', '.join(sorted(missing))}")
     c = load_campaign("convex2d-1000")

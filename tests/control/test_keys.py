@@ -19,7 +19,7 @@ import pytest
 
 from hybridnav import cli
 from hybridnav.control.keys import Key, check_unique, key_names, markdown_table
-from hybridnav.control.registry import FAMILY_NAMES, family
+from hybridnav.control.registry import family, family_names
 from hybridnav.errors import ParameterError
 from hybridnav.scenario import controller_key_model
 
@@ -36,7 +36,7 @@ DOCUMENTED = (
 """One table per family module (hybrid_sphere_3d shares hybrid_convex_3d's keys)."""
 
 
-@pytest.mark.parametrize("ctype", sorted(FAMILY_NAMES))
+@pytest.mark.parametrize("ctype", sorted(family_names()))
 def test_the_key_model_is_the_declaration(ctype: str) -> None:
     """Every declared key but safety_margin is a field of the loader's model, no more."""
     keys = family(ctype).keys
@@ -44,7 +44,7 @@ def test_the_key_model_is_the_declaration(ctype: str) -> None:
     assert set(controller_key_model(ctype).model_fields) == key_names(keys) - {"safety_margin"}
 
 
-@pytest.mark.parametrize("ctype", sorted(FAMILY_NAMES))
+@pytest.mark.parametrize("ctype", sorted(family_names()))
 def test_params_for_start_refuses_an_undeclared_key(ctype: str) -> None:
     """The family's own unknown-key check uses the same declaration."""
     fam = family(ctype)
@@ -74,7 +74,7 @@ def test_the_docs_tables_are_generated_from_the_declarations() -> None:
 def test_info_lists_every_type_and_its_keys(capsys: pytest.CaptureFixture[str]) -> None:
     assert cli.main(["info", "--json"]) == 0
     listed = json.loads(capsys.readouterr().out)["controllers"]
-    assert sorted(c["type"] for c in listed) == sorted(FAMILY_NAMES)
+    assert sorted(c["type"] for c in listed) == sorted(family_names())
     assert cli.main(["info", "hybrid_nonconvex_2d", "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert [k["key"] for k in info["keys"]] == [k.name for k in family("hybrid_nonconvex_2d").keys]

@@ -120,7 +120,7 @@ def run_scenario_of(
 def loader_check(scenario: Scenario) -> float:
     """The controller rules ``hybridnav run`` applies to a scenario when it loads it (the
     parameters for the start, the sampled-data period rule, the noise rule, the sensing
-    radius, the unicycle's band rule, the beam spacing, chapter 5's exit margin): the
+    radius, the LiDAR rules of the family, the unicycle band rule, the beam spacing): the
     loader's own :func:`hybridnav.scenario.check_scenario`; returns rs.  Raises
     :class:`~hybridnav.errors.ScenarioError` naming the scenario key, as the loader does;
     the rules on the file's text and magnitudes are checked on each violating run's file

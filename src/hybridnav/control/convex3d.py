@@ -820,6 +820,35 @@ def sphere_check_report(
     return _report(world, radius, safety_margin, overrides, starts, "hybrid_sphere_3d")
 
 
+def exit_margin_rule(
+    params: Convex3DParams,
+    world: World,
+    starts: Sequence[Sequence[float]],
+    control_rate: float | None,
+    max_speed: float | None,
+    sensing: Any,
+) -> None:
+    """From a 3D LiDAR (the family's ``lidar_check``): the landing bound must leave room
+    to exit avoidance, e(ra + ϱ*) < ϱ*
+    (:func:`hybridnav.perception.scan3d.exit_margin_check`)."""
+    from hybridnav.perception.scan3d import (
+        DEFAULT_AZIMUTH_RESOLUTION_DEG,
+        DEFAULT_ELEVATION_RESOLUTION_DEG,
+        exit_margin_check,
+    )
+
+    bad = exit_margin_check(
+        sensing.resolution_deg or DEFAULT_AZIMUTH_RESOLUTION_DEG,
+        sensing.elevation_resolution_deg or DEFAULT_ELEVATION_RESOLUTION_DEG,
+        sensing.noise_std,
+        params.ra,
+        params.gamma_s,
+        params.gamma_a,
+    )
+    if bad is not None:
+        raise ParameterError(f"sensing.{bad[0]}", bad[1])
+
+
 # -- the scenario keys, declared once (hybridnav.control.keys) ------------------------------
 
 KEYS = check_unique(

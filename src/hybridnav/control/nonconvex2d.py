@@ -633,15 +633,16 @@ def corner_step_check(
     starts: Sequence[Sequence[float]],
     control_rate: float | None,
     max_speed: float | None,
-    resolution_deg: float,
+    sensing: Any,
 ) -> None:
-    """From a LiDAR in the sampled-data model: a landing beside a convex corner between
-    beams must still come before D_ra.  The straight path's distance is lowered by the
-    corner allowance ℓ (perception/ring2d.py, :func:`corner_allowance`), so the robot
+    """From a LiDAR (``sensing``; its ``resolution_deg``, 1° when None): a landing beside
+    a convex corner between beams must still come before D_ra.  The straight path's
+    distance is lowered by the corner allowance ℓ (perception/ring2d.py, :func:`corner_allowance`), so the robot
     lands up to ℓ(ra + γs) late within the landing layer: a control step must stay below
     γs − ℓ(ra + γs).  Raises ParameterError naming the key to change."""
     from hybridnav.perception.ring2d import corner_allowance
 
+    resolution_deg = sensing.resolution_deg or 1.0
     ell = corner_allowance(
         params.ra + params.gamma_s, math.radians(resolution_deg), params.corner_angle
     )

@@ -68,12 +68,13 @@ class ControllerFamily:
     """(world, params) -> the map-based perception the controller reads; None: the
     world's exact map (chapter 4 reads the reshaped map M(O_W, α) instead)."""
     lidar_check: (
-        Callable[[Any, Any, Sequence[Sequence[float]], float | None, float | None, float], None]
+        Callable[[Any, Any, Sequence[Sequence[float]], float | None, float | None, Any], None]
         | None
     ) = None
-    """(params, world, starts, control_rate, max_speed, beam spacing in degrees) -> None;
-    raises ParameterError when a 2D LiDAR's beams are too coarse for the controller at
-    that rate (chapter 4: a convex corner between beams)."""
+    """(params, world, starts, control_rate, max_speed, sensing) -> None, for
+    ``sensing.type: lidar``; raises ParameterError when the scan (its beam spacing, its
+    noise) is too coarse for the controller at that rate (chapter 4: a convex corner
+    between beams; chapter 5: the exit margin of the landing bound)."""
     keys: tuple[Key, ...] = ()
     """The scenario keys of the type (``controller.<key>``, ``safety_margin`` included),
     declared once in the family's module: the loader's key model, the JSON schema,
@@ -121,6 +122,7 @@ def convex3d_family() -> ControllerFamily:
         make_controller=convex3d.HybridConvex3D,
         solver_config=convex3d.solver_config,
         sampled_data_check=convex3d.sampled_data_check,
+        lidar_check=convex3d.exit_margin_rule,
         keys=convex3d.KEYS,
         summary="chapter 5: convex obstacles in space (Algorithm 5)",
     )
@@ -137,6 +139,7 @@ def sphere3d_family() -> ControllerFamily:
         make_controller=convex3d.HybridSphere3D,
         solver_config=convex3d.solver_config,
         sampled_data_check=convex3d.sampled_data_check,
+        lidar_check=convex3d.exit_margin_rule,
         keys=convex3d.KEYS,
         summary="chapter 5.5: sphere worlds, the law v_s = R(a)P(a)xπ",
     )
@@ -314,9 +317,3 @@ def family(name: str) -> ControllerFamily:
     if name in BUILT_IN and not set(eps) & set(BUILT_IN):
         return _checked(name, BUILT_IN[name], "built in")
     raise KeyError(name)
-
-
-def __getattr__(attr: str) -> Any:
-    if attr == "FAMILY_NAMES":  # read lazily: finding the plug-ins reads the installed metadata
-        return family_names()
-    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")
