@@ -637,8 +637,8 @@ def corner_step_check(
 ) -> None:
     """From a LiDAR (``sensing``; its ``resolution_deg``, 1° when None): a landing beside
     a convex corner between beams must still come before D_ra.  The straight path's
-    distance is lowered by the corner allowance ℓ (perception/ring2d.py, :func:`corner_allowance`), so the robot
-    lands up to ℓ(ra + γs) late within the landing layer: a control step must stay below
+    distance is lowered by the corner allowance ℓ (perception/ring2d.py,
+    :func:`corner_allowance`), so the robot lands up to ℓ(ra + γs) late within the landing layer: a control step must stay below
     γs − ℓ(ra + γs).  Raises ParameterError naming the key to change."""
     from hybridnav.perception.ring2d import corner_allowance
 
