@@ -635,11 +635,12 @@ def corner_step_check(
     max_speed: float | None,
     sensing: Any,
 ) -> None:
-    """From a LiDAR (``sensing``; its ``resolution_deg``, 1° when None): a landing beside
-    a convex corner between beams must still come before D_ra.  The straight path's
-    distance is lowered by the corner allowance ℓ (perception/ring2d.py,
-    :func:`corner_allowance`), so the robot lands up to ℓ(ra + γs) late within the landing layer: a control step must stay below
-    γs − ℓ(ra + γs).  Raises ParameterError naming the key to change."""
+    """From a LiDAR (``sensing``; its ``resolution_deg``, 1° when None): a landing
+    beside a convex corner between beams must still come before D_ra.  The straight
+    path's distance is lowered by the corner allowance ℓ (perception/ring2d.py,
+    :func:`corner_allowance`), so the robot lands up to ℓ(ra + γs) late within the
+    landing layer: a control step must stay below γs − ℓ(ra + γs).  Raises
+    ParameterError naming the key to change."""
     from hybridnav.perception.ring2d import corner_allowance
 
     resolution_deg = sensing.resolution_deg or 1.0
