@@ -2094,7 +2094,7 @@ def _unicycle(doc: ScenarioFile, chk: _Checker) -> Any:
     robot = doc.robot
     if robot.model != "unicycle":
         return None
-    if doc.controller.type not in unicycle_controllers():
+    if not family(doc.controller.type).unicycle:  # every family is loaded only to say why
         raise chk.error(
             ("robot", "model"),
             f"model: unicycle runs with controller.type {' or '.join(unicycle_controllers())} "

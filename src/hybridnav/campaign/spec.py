@@ -539,6 +539,7 @@ def _robot_model(
 ) -> tuple[float | str | None, Any]:
     """The unicycle's heading rule and :class:`UnicycleParams` (None for the single
     integrator), with the robot keys checked against the model."""
+    from hybridnav.control.registry import family
     from hybridnav.scenario import unicycle_controllers
 
     robot = doc.robot
@@ -550,7 +551,7 @@ def _robot_model(
                 )
         return None, None
     for i, c in enumerate(controllers):
-        if c.type not in unicycle_controllers():
+        if not family(c.type).unicycle:
             raise chk.error(
                 ("controllers", i, "type"),
                 f"model: unicycle runs with {' or '.join(unicycle_controllers())} "
