@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from hybridnav.campaign.worlds_nonconvex import random_nonconvex_world_2d
-from hybridnav.geometry.admissibility import (
+from hybridnav.control.admissibility import (
     admissibility,
     check_assumption_4_2,
     largest_admissible_alpha,
@@ -64,10 +64,10 @@ def main() -> None:
             bounded=bounded,
         )
         t_gen = 1e3 * (time.perf_counter() - t0)
-        rw = reshape(world, ALPHA)
+        rw = reshape(world.obstacles, world.workspace, ALPHA)
         rep = admissibility(world, ALPHA, RA)  # warm-up (numba, imports)
         assert rep.ok, rep.reasons
-        t_reshape = median_ms(lambda w=world: reshape(w, ALPHA), args.reps)
+        t_reshape = median_ms(lambda w=world: reshape(w.obstacles, w.workspace, ALPHA), args.reps)
         t_adm = median_ms(lambda w=world: admissibility(w, ALPHA, RA), args.reps)
         t_42 = median_ms(lambda r=rw: check_assumption_4_2(r), args.reps)
         t0 = time.perf_counter()

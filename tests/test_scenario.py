@@ -555,9 +555,9 @@ def test_bad_corpus_raises_scenario_error(path: Path) -> None:
     ).filter(lambda xs: isinstance(xs[0], str))
 )
 def test_dotted_round_trip(loc: list[str | int]) -> None:
-    from hybridnav.scenario import _key_loc
+    from hybridnav.scenario.messages import key_loc
 
-    assert list(_key_loc(dotted(loc))) == loc
+    assert list(key_loc(dotted(loc))) == loc
 
 
 def test_every_schema_key_is_documented() -> None:

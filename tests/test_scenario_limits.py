@@ -404,8 +404,8 @@ def test_navigation_function_gradient_does_not_overflow() -> None:
 
 def test_assumption_4_1_far_world() -> None:
     """admissibility._assumption_4_1: (1e-9·scale)² raised OverflowError."""
+    from hybridnav.control.admissibility import assumption_4_1
     from hybridnav.geometry import Box
-    from hybridnav.geometry.admissibility import assumption_4_1
     from hybridnav.world import World
 
     world = World((Box((-1e300, 1.0), (1e300, 2.0)),))
@@ -494,14 +494,15 @@ def test_dropout_gap_rule_names_the_dropout_that_passes() -> None:
         parse_scenario(changed("fig5-3-lidar", coarse(best * 1.05)))
 
 
-def test_widest_likely_gap() -> None:
+def testwidest_likely_gap() -> None:
     """k is the shortest run of dropped beams with n·p^k below the per-scan bound."""
-    from hybridnav.scenario import GAP_PROBABILITY_PER_SCAN, _widest_likely_gap
+    from hybridnav.scenario import GAP_PROBABILITY_PER_SCAN
+    from hybridnav.scenario.limits import widest_likely_gap
 
     for n, p in ((360.0, 0.01), (720.0, 0.1), (4140.0, 0.05)):
-        k = _widest_likely_gap(n, p)
+        k = widest_likely_gap(n, p)
         assert n * p**k <= GAP_PROBABILITY_PER_SCAN < n * p ** (k - 1)
-    assert _widest_likely_gap(360.0, 0.0) == 0
+    assert widest_likely_gap(360.0, 0.0) == 0
 
 
 def test_chapter_4_lidar_step_beside_a_corner_between_beams() -> None:

@@ -9,20 +9,32 @@ import numpy as np
 from numpy.typing import NDArray
 
 
-def fast_entry(fn: Any) -> Callable[..., Any]:
-    """The compiled CPython wrapper of a numba kernel with one explicit signature.
+class LazyEntry:
+    """A kernel's compiled CPython wrapper for one explicit signature, bound at first use.
 
-    Calling it skips the dispatcher's argument typing (~0.15 µs of a ~0.5 µs call).
-    Safe where the array arguments are buffers the caller built itself with the
-    signature's dtype and layout; scalar arguments are still converted (or refused with
-    TypeError) by the wrapper.  Falls back to the dispatcher if numba's internals differ.
+    Declared as a class attribute (``_observe = LazyEntry(kernel, signature)``): the first
+    access compiles the signature (or loads it from numba's disk cache) and replaces the
+    attribute by the wrapper, so later calls skip the dispatcher's argument typing (~0.25
+    µs of a ~0.5 µs call) and nothing compiles at import — a 2D run never compiles a 3D
+    kernel.  The wrapper converts scalar arguments (an int for a float) and refuses a
+    wrong type with TypeError; array arguments must have the signature's dtype and
+    layout (the callers pass buffers they built themselves).
     """
-    try:
-        (sig,) = fn.signatures
-        ep = fn.overloads[sig].entry_point
-    except (AttributeError, KeyError, TypeError, ValueError):
+
+    def __init__(self, kernel: Any, signature: Any) -> None:
+        self.kernel = kernel
+        self.signature = signature
+        self.name = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Callable[..., Any]:
+        entry = self.kernel.compile(self.signature)
+        fn: Callable[..., Any] = entry if callable(entry) else self.kernel
+        if owner is not None and self.name:
+            setattr(owner, self.name, staticmethod(fn))
         return fn
-    return ep if callable(ep) else fn
 
 
 def pack_scene(

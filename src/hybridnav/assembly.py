@@ -15,7 +15,6 @@ has them derived here, by the same rule.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -24,15 +23,24 @@ import numpy as np
 from hybridnav.control.registry import ControllerFamily, family
 
 if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from hybridnav.closed_loop import ClosedLoop
+    from hybridnav.hybrid.compiled import CompiledLaw
+    from hybridnav.hybrid.solver import SolverConfig
     from hybridnav.perception.base import Perception
     from hybridnav.scenario import Scenario, SensingSpec
     from hybridnav.sensors.lidar2d import Lidar2D
+    from hybridnav.world import World
 
 __all__ = [
     "RunSetup",
     "assemble",
+    "compiled_law",
     "controller_overrides",
+    "exact_map",
     "lidar_2d",
+    "map_perception",
     "perception_for",
     "scan_perception_2d",
     "smoothing_beams",
@@ -104,7 +112,8 @@ def lidar_2d(sensing: SensingSpec) -> Lidar2D:
 def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | None:
     """The perception a scenario's ``sensing`` asks for, for the run of start ``index``.
 
-    ``map``: None (the runner uses the family's map perception, else the exact map).
+    ``map``: None (the run reads :func:`map_perception`: the family's map, else the
+    exact map).
     ``lidar``: a simulated 2D LiDAR on the true world, scan by scan, with its own random
     stream seeded by (seed, index), so every start is reproducible on its own and runs do
     not share noise; in 3D a simulated 3D range sensor
@@ -152,39 +161,120 @@ def perception_for(scenario: Scenario, params: Any, index: int) -> Perception | 
     raise ValueError(f"no perception for sensing {sens.type!r} in {scenario.dimension}D")
 
 
+def exact_map(world: World) -> Perception:
+    """The exact map of a world: the perception of a ``sensing: map`` run whose family
+    reads the world itself (chapters 3 and 5)."""
+    if world.dimension == 3:
+        from hybridnav.perception.map3d import MapPerception3D
+
+        return MapPerception3D(world)
+    from hybridnav.perception.map2d import MapPerception
+
+    return MapPerception(world)
+
+
+def map_perception(fam: ControllerFamily, world: World, params: Any) -> Perception:
+    """What the family's controller reads from a map: its own map perception (chapter
+    4's reshaped map M(O_W, α), the baselines' obstacle list), else the exact map."""
+    if fam.map_perception is not None:
+        return fam.map_perception(world, params)
+    return exact_map(world)
+
+
 @dataclass(frozen=True)
 class RunSetup:
     """Everything one run of a scenario needs, assembled once (target frame)."""
 
     family: ControllerFamily
     params: Any
-    start: tuple[float, ...]
-    perception: Perception | None
-    """None: the family's map perception (or the exact map), built by the runner."""
-    run_options: Mapping[str, Any]
-    """The simulation settings the runner's start functions take (t_max, dt, the goal
-    tolerance, the time model, the stall test, the wall-time bound, the target offset)."""
+    """The family's parameters for the start (derived and checked when loading)."""
+    controller: Any
+    """The family's :class:`~hybridnav.control.base.HybridController`, or for a
+    ``model: unicycle`` robot the :class:`~hybridnav.control.unicycle.UnicycleController`
+    driving it."""
+    perception: Perception
+    """What the controller reads: the family's map, or a simulated sensor on the world."""
+    plant: Any
+    """:class:`~hybridnav.robots.SingleIntegrator` or :class:`~hybridnav.robots.Unicycle`."""
+    solver: SolverConfig
+    """The family's solver settings with the scenario's time model and run bounds."""
+    initial_state: NDArray[np.float64]
+    """The simulated state at t = 0: the start x(0), or the pose (x(0), θ(0))."""
+    goal_tolerance: float
+    compiled: CompiledLaw | None = None
+    """The family's compiled law for this run (:mod:`hybridnav.hybrid.compiled`), None:
+    the Python reference solver runs it."""
+
+    @property
+    def start(self) -> tuple[float, ...]:
+        """x(0), in the target frame."""
+        return tuple(float(v) for v in self.initial_state[: self.family.dimension])
+
+    def closed_loop(self) -> ClosedLoop:
+        """The hybrid system the solver integrates: plant, controller and perception."""
+        from hybridnav.closed_loop import ClosedLoop, UnicycleClosedLoop
+        from hybridnav.control.unicycle import UnicycleController
+
+        if isinstance(self.controller, UnicycleController):
+            return UnicycleClosedLoop(self.controller, self.perception, self.plant)
+        return ClosedLoop(self.controller, self.perception, self.plant)
 
 
 def assemble(scenario: Scenario, index: int) -> RunSetup:
     """The :class:`RunSetup` of start ``index`` of ``scenario``."""
+    from hybridnav.robots import SingleIntegrator, Unicycle
+
     fam = family(scenario.controller_type)
     params = start_params(scenario, index)
     sim = scenario.simulation
-    options: dict[str, Any] = {
-        "t_max": sim.t_max,
-        "dt": sim.dt,
-        "goal_tolerance": sim.goal_tolerance,
-        "offset": scenario.target,
-        "control_rate": sim.control_rate,
-        "stall_window": sim.stall_window,
-        "stall_distance": sim.stall_distance,
-        "max_wall_time": sim.max_wall_time,
-    }
+    controller: Any = fam.make_controller(params)
+    x0 = [float(v) for v in scenario.starts_centered[index]]
+    plant: Any
+    if scenario.model == "unicycle":
+        from hybridnav.control.unicycle import UnicycleController, UnicycleParams
+
+        up = scenario.unicycle if scenario.unicycle is not None else UnicycleParams()
+        controller = UnicycleController(controller, up)
+        plant = Unicycle(up.max_speed, up.max_turn_rate)
+        s0 = np.array([*x0, float(scenario.heading)])
+    else:
+        plant = SingleIntegrator(scenario.max_speed)
+        s0 = np.array(x0)
+    sensed = perception_for(scenario, params, index)
+    perception = sensed if sensed is not None else map_perception(fam, scenario.world, params)
     return RunSetup(
         family=fam,
         params=params,
-        start=tuple(scenario.starts_centered[index]),
-        perception=perception_for(scenario, params, index),
-        run_options=options,
+        controller=controller,
+        perception=perception,
+        plant=plant,
+        solver=fam.solver_config(params, sim.t_max, sim.dt).for_run(
+            goal_tolerance=sim.goal_tolerance,
+            stall_window=sim.stall_window,
+            stall_distance=sim.stall_distance,
+            max_wall_time=sim.max_wall_time,
+            control_period=None if sim.control_rate is None else 1.0 / sim.control_rate,
+        ),
+        initial_state=s0,
+        goal_tolerance=sim.goal_tolerance,
+        compiled=(
+            compiled_law(fam, params, scenario.world, perception)
+            if scenario.model == "single_integrator" and sim.control_rate is None
+            else None
+        ),
     )
+
+
+def compiled_law(
+    fam: ControllerFamily, params: Any, world: World, perception: Perception
+) -> CompiledLaw | None:
+    """The family's compiled law for a continuous-time single-integrator run reading
+    ``perception``, None where it has none (or ``HYBRIDNAV_ENGINE=python``)."""
+    from hybridnav.hybrid.compiled import engine
+
+    if fam.compiled_law is None or engine() == "python":
+        return None
+    from hybridnav.control.registry import load_reference
+
+    law: CompiledLaw | None = load_reference(fam.compiled_law)(params, world, perception)
+    return law

@@ -1,138 +1,120 @@
-"""The closed loop of a plant, a hybrid controller and a perception, as a hybrid system."""
+"""The closed loop of a plant, a hybrid controller and a perception, as a hybrid system.
+
+:class:`ClosedLoop` is the single integrator ẋ = u (3.3): the state is x.  The unicycle
+(4.43) is the same loop with the pose (x1, x2, θ) as state (:class:`UnicycleClosedLoop`):
+the controller's sets and jump map are decided at the position x = pose[:2] and only the
+input and the plant's right-hand side differ.  Both ask the perception once per state:
+the solver asks for the flow map, the jump set and the flow set at the same state, and
+each would otherwise query the perception again.
+"""
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hybridnav.control.unicycle import observe_at
+from hybridnav.control.base import HybridController
+from hybridnav.control.unicycle import UnicycleController, observe_at
 from hybridnav.perception.base import Perception
-from hybridnav.robots import SingleIntegrator
+from hybridnav.robots import Unicycle
 
 Vec = NDArray[np.float64]
 
 
-class Controller(Protocol):
-    """A thesis controller: flow map u, flow and jump sets, jump map, over observations.
-
-    ``obs`` is whatever the paired perception returns (an :class:`Observation` in 2D).
-    """
-
-    def flow(self, x: Vec, q: Any, obs: Any) -> tuple[float, ...]: ...
-    def in_flow_set(self, x: Vec, q: Any, obs: Any) -> bool: ...
-    def in_jump_set(self, x: Vec, q: Any, obs: Any) -> bool: ...
-    def jump(self, x: Vec, q: Any, obs: Any) -> Any: ...
-    def mode(self, q: Any) -> int: ...
-
-
 class ClosedLoop:
-    """ẋ = plant(u(x, q)) with u, C and D from the controller and x observed by perception.
-
-    The last observation is cached: the solver asks for the flow map, the jump set and the
-    flow set at the same x, and each of them would otherwise query the perception again.
-    """
+    """ẋ = plant(u(x, q)) with u, C and D from the controller and x observed by perception."""
 
     def __init__(
-        self, controller: Controller, perception: Perception, plant: SingleIntegrator
+        self,
+        controller: HybridController[Any, Any],
+        perception: Perception,
+        plant: Any,
     ) -> None:
         self.controller = controller
         self.perception = perception
         self.plant = plant
+        """A :class:`~hybridnav.robots.SingleIntegrator` (a
+        :class:`~hybridnav.robots.Unicycle` in :class:`UnicycleClosedLoop`)."""
+        self._hybrid: HybridController[Any, Any] = controller
+        """The controller whose sets and jump map the loop uses."""
         self._key: tuple[float, ...] | None = None
         self._obs: Any = None
 
     def new_scan(self) -> None:
         """Forget the cached observation: the next one is a new measurement even at the
-        same x (the sampled-data model calls this at each tick, so a robot standing
+        same state (the sampled-data model calls this at each tick, so a robot standing
         still scans again, with new noise, as a real one does)."""
         self._obs = None
 
-    def observe(self, x: Vec) -> Any:
-        """The perception's observation at x (cached for the last x)."""
-        key = tuple(x.tolist())
+    def position(self, s: Vec) -> Vec:
+        """The robot's centre x of a state."""
+        return s
+
+    def _measure(self, s: Vec) -> Any:
+        return self.perception.observe(s)
+
+    def observe(self, s: Vec) -> Any:
+        """The perception's observation at the state (cached for the last state)."""
+        key = tuple(s.tolist())
         if key != self._key or self._obs is None:
-            self._obs = self.perception.observe(x)
+            self._obs = self._measure(s)
             self._key = key
         return self._obs
 
-    def flow_map(self, x: Vec, q: Any) -> Vec:
-        return self.plant.velocity(self.controller.flow(x, q, self.observe(x)))
+    def control(self, s: Vec, q: Any) -> Vec:
+        """The plant's input at a tick of the sampled-data model: u, saturated by the
+        plant's speed bound."""
+        return self.plant.velocity(self.controller.flow(s, q, self.observe(s)))
 
-    def control(self, x: Vec, q: Any) -> Vec:
-        """u at a tick of the sampled-data model (saturated by the plant's speed bound)."""
-        return self.plant.velocity(self.controller.flow(x, q, self.observe(x)))
-
-    def plant_rhs(self, x: Vec, u: Vec) -> Vec:
+    def plant_rhs(self, s: Vec, u: Vec) -> Vec:
         """ẋ = u for the single integrator (3.3)."""
         return u
 
-    def in_flow_set(self, x: Vec, q: Any) -> bool:
-        return self.controller.in_flow_set(x, q, self.observe(x))
+    def flow_map(self, s: Vec, q: Any) -> Vec:
+        """The closed loop's flow: the plant under the controller's input."""
+        return self.plant_rhs(s, self.control(s, q))
 
-    def in_jump_set(self, x: Vec, q: Any) -> bool:
-        return self.controller.in_jump_set(x, q, self.observe(x))
+    def in_flow_set(self, s: Vec, q: Any) -> bool:
+        return bool(self._hybrid.in_flow_set(self.position(s), q, self.observe(s)))
 
-    def jump_map(self, x: Vec, q: Any) -> Any:
-        return self.controller.jump(x, q, self.observe(x))
+    def in_jump_set(self, s: Vec, q: Any) -> bool:
+        return bool(self._hybrid.in_jump_set(self.position(s), q, self.observe(s)))
+
+    def jump_map(self, s: Vec, q: Any) -> Any:
+        return self._hybrid.jump(self.position(s), q, self.observe(s))
 
     def mode(self, q: Any) -> int:
-        return self.controller.mode(q)
+        return int(self._hybrid.mode(q))
 
 
-class UnicycleClosedLoop:
+class UnicycleClosedLoop(ClosedLoop):
     """The closed loop of a unicycle (4.43), a 2D hybrid controller and a perception.
 
-    The state is the pose (x1, x2, θ).  The controller's sets and jump map are evaluated at
-    the position x = pose[:2]; the flow map is (4.43) with (ν, ω) from
+    The state is the pose (x1, x2, θ); the flow map is (4.43) with (ν, ω) from
     :class:`~hybridnav.control.unicycle.UnicycleController` (u_mod and (4.47)–(4.48)),
     saturated by the plant.  A perception whose ``observe`` takes a ``heading`` (the
     simulated LiDAR) is asked with the robot's heading, so the beams turn with it.
     """
 
-    def __init__(self, controller: Any, perception: Perception, plant: Any) -> None:
-        self.controller = controller
-        """A :class:`~hybridnav.control.unicycle.UnicycleController`."""
-        self.perception = perception
-        self.plant = plant
-        """A :class:`~hybridnav.robots.Unicycle`."""
-        self._inner = controller.controller
-        self._key: tuple[float, ...] | None = None
-        self._obs: Any = None
+    def __init__(
+        self, controller: UnicycleController, perception: Perception, plant: Unicycle
+    ) -> None:
+        super().__init__(controller.controller, perception, plant)
+        self.unicycle = controller
+        """The velocity mapping (4.47)–(4.48) around the 2D controller."""
 
-    def new_scan(self) -> None:
-        """Forget the cached observation (see :meth:`ClosedLoop.new_scan`)."""
-        self._obs = None
+    def position(self, s: Vec) -> Vec:
+        return s[:2]
 
-    def observe(self, pose: Vec) -> Any:
-        """The perception's observation at pose[:2] (cached for the last pose)."""
-        key = tuple(pose.tolist())
-        if key != self._key or self._obs is None:
-            self._obs = observe_at(self.perception, pose)  # type: ignore[arg-type]
-            self._key = key
-        return self._obs
+    def _measure(self, s: Vec) -> Any:
+        return observe_at(self.perception, s)  # type: ignore[arg-type]
 
-    def control(self, pose: Vec, q: Any) -> Vec:
+    def control(self, s: Vec, q: Any) -> Vec:
         """(ν, ω) at a tick (saturated by the plant)."""
-        return self.plant.saturate(self.controller.command(pose, q, self.observe(pose)))
+        return self.plant.saturate(self.unicycle.command(s, q, self.observe(s)))
 
-    def flow_map(self, pose: Vec, q: Any) -> Vec:
-        """(ẋ1, ẋ2, θ̇) of (4.43) under the controller's (ν, ω)."""
-        return self.plant.rhs(pose, self.control(pose, q))
-
-    def plant_rhs(self, pose: Vec, u: Vec) -> Vec:
+    def plant_rhs(self, s: Vec, u: Vec) -> Vec:
         """(4.43) for held inputs u = (ν, ω)."""
-        return self.plant.rhs(pose, u)
-
-    def in_flow_set(self, pose: Vec, q: Any) -> bool:
-        return bool(self._inner.in_flow_set(pose[:2], q, self.observe(pose)))
-
-    def in_jump_set(self, pose: Vec, q: Any) -> bool:
-        return bool(self._inner.in_jump_set(pose[:2], q, self.observe(pose)))
-
-    def jump_map(self, pose: Vec, q: Any) -> Any:
-        return self._inner.jump(pose[:2], q, self.observe(pose))
-
-    def mode(self, q: Any) -> int:
-        return int(self._inner.mode(q))
+        return self.plant.rhs(s, u)

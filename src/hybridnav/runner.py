@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hybridnav.closed_loop import ClosedLoop
+from hybridnav.closed_loop import ClosedLoop, UnicycleClosedLoop
 from hybridnav.control.convex2d import Convex2DParams, HybridConvex2D, solver_config
 from hybridnav.control.registry import ControllerFamily
 from hybridnav.hybrid.arc import HybridArc
@@ -23,11 +23,11 @@ from hybridnav.hybrid.solver import (
 )
 from hybridnav.metrics import final_distance, min_clearance
 from hybridnav.perception.base import Perception
-from hybridnav.perception.map2d import MapPerception
 from hybridnav.robots import SingleIntegrator
 from hybridnav.world import World
 
 if TYPE_CHECKING:
+    from hybridnav.hybrid.compiled import CompiledLaw
     from hybridnav.scenario import Scenario
 
 @dataclass(frozen=True)
@@ -143,39 +143,92 @@ def run_start(
     (SPEC §5; :class:`~hybridnav.hybrid.solver.StallDetector`); ``stall_window=None``
     turns the test off.  These override the stall settings of ``config``.
     """
+    from hybridnav.assembly import exact_map
+
     wall0 = time.perf_counter()
     ctrl = controller if controller is not None else HybridConvex2D(params)
-    if perception is None:
-        if world.dimension == 3:
-            from hybridnav.perception.map3d import MapPerception3D
+    cfg = config if config is not None else solver_config(params, t_max, dt)
+    x0 = np.asarray(start, dtype=float)
+    return simulate_run(
+        ClosedLoop(
+            ctrl,
+            perception if perception is not None else exact_map(world),
+            SingleIntegrator(max_speed),
+        ),
+        world,
+        params,
+        x0,
+        ctrl.initial_state(x0),
+        cfg.for_run(
+            goal_tolerance=goal_tolerance,
+            stall_window=stall_window,
+            stall_distance=stall_distance,
+            max_wall_time=max_wall_time,
+        ),
+        goal_tolerance=goal_tolerance,
+        offset=offset,
+        progress=progress,
+        wall0=wall0,
+    )
 
-            perception = MapPerception3D(world)
-        else:
-            perception = MapPerception(world)
-    system = ClosedLoop(ctrl, perception, SingleIntegrator(max_speed))
+
+def simulate_run(
+    system: ClosedLoop,
+    world: World,
+    params: Any,
+    s0: np.ndarray,
+    q0: Any,
+    cfg: SolverConfig,
+    *,
+    goal_tolerance: float,
+    offset: Sequence[float] | None = None,
+    progress: Callable[[float], None] | None = None,
+    wall0: float | None = None,
+    compiled: CompiledLaw | None = None,
+) -> RunResult:
+    """Simulate one closed loop from state s0 with settings ``cfg`` and report the run.
+
+    The monitor judges clearance on the true world at the position of each state (its
+    first ``world.dimension`` coordinates); the run reaches the target within
+    ``goal_tolerance``.  A unicycle's arc of poses is reported over positions, with the
+    heading in ``arc.heading`` and u = (ν, ω) (:func:`_unicycle_arc`).  With
+    ``compiled`` (the family's compiled law for this run) the episode runs in compiled
+    code (:func:`~hybridnav.hybrid.compiled.simulate_compiled`), the same arc.
+    """
+    wall0 = time.perf_counter() if wall0 is None else wall0
+    dim = world.dimension
     clearance_at = world.scene.clearance
     r = params.r
 
-    def monitor(x: np.ndarray) -> tuple[float, str | None]:
-        c = clearance_at(*(float(v) for v in x)) - r
+    def monitor(s: np.ndarray) -> tuple[float, str | None]:
+        x = [float(v) for v in s[:dim]]
+        c = clearance_at(*x) - r
         if c < 0.0:
             return c, "collision"
-        if math.sqrt(float(x @ x)) <= goal_tolerance:
+        if math.hypot(*x) <= goal_tolerance:
             return c, "reached"
         return c, None
 
-    x0 = np.asarray(start, dtype=float)
-    cfg = config if config is not None else solver_config(params, t_max, dt)
-    cfg = replace(
-        cfg,
-        stall_window=stall_window,
-        stall_distance=stall_distance,
-        stall_radius=max(goal_tolerance, 2.0 * stall_distance),
-        max_wall_time=max_wall_time,
-    )
-    sol = simulate(system, x0, ctrl.initial_state(), cfg, monitor, progress)
+    if compiled is not None:
+        from hybridnav.hybrid.compiled import simulate_compiled
+
+        sol = simulate_compiled(
+            compiled,
+            s0,
+            q0,
+            cfg,
+            goal_tolerance=goal_tolerance,
+            radius=r,
+            max_speed=system.plant.max_speed,
+            progress=progress,
+        )
+    else:
+        sol = simulate(system, s0, q0, cfg, monitor, progress)
     arc = sol.arc
-    off = np.zeros_like(x0) if offset is None else np.asarray(offset, dtype=float)
+    if isinstance(system, UnicycleClosedLoop):
+        arc = _unicycle_arc(arc, sampled=cfg.control_period is not None)
+    x0 = s0[:dim]
+    off = np.zeros(dim) if offset is None else np.asarray(offset, dtype=float)
     return RunResult(
         start=tuple(float(a + b) for a, b in zip(x0, off, strict=True)),
         status=sol.status,
@@ -216,9 +269,9 @@ def run_family_start(
     ``control_rate`` (Hz) selects the sampled-data time model; ``stall_window`` and
     ``stall_distance`` set the ``stalled`` test (:func:`run_start`).
     """
+    from hybridnav.assembly import map_perception
+
     config = fam.solver_config(params, t_max, dt)
-    if perception is None and fam.map_perception is not None:
-        perception = fam.map_perception(world, params)
     if control_rate is not None:
         config = replace(config, control_period=1.0 / control_rate)
     return run_start(
@@ -229,7 +282,7 @@ def run_family_start(
         dt=dt,
         goal_tolerance=goal_tolerance,
         max_speed=max_speed,
-        perception=perception,
+        perception=perception if perception is not None else map_perception(fam, world, params),
         offset=offset,
         progress=progress,
         controller=fam.make_controller(params),
@@ -268,62 +321,36 @@ def run_unicycle_start(
     every plot and metric); θ, wrapped to [−π, π), is in ``arc.heading`` and ``arc.u``
     holds the inputs (ν, ω).  Collision is judged on the true world at the position.
     """
-    from hybridnav.closed_loop import UnicycleClosedLoop
+    from hybridnav.assembly import map_perception
     from hybridnav.control.unicycle import UnicycleController, UnicycleParams
     from hybridnav.robots import Unicycle
 
     wall0 = time.perf_counter()
     up = unicycle if unicycle is not None else UnicycleParams()
     ctrl = UnicycleController(fam.make_controller(params), up)
-    if perception is None:
-        perception = (
-            fam.map_perception(world, params)
-            if fam.map_perception is not None
-            else MapPerception(world)
-        )
-    system = UnicycleClosedLoop(ctrl, perception, Unicycle(up.max_speed, up.max_turn_rate))
-    clearance_at = world.scene.clearance
-    r = params.r
-
-    def monitor(pose: np.ndarray) -> tuple[float, str | None]:
-        x1 = float(pose[0])
-        x2 = float(pose[1])
-        c = clearance_at(x1, x2) - r
-        if c < 0.0:
-            return c, "collision"
-        if math.hypot(x1, x2) <= goal_tolerance:
-            return c, "reached"
-        return c, None
-
     p0 = np.array([float(start[0]), float(start[1]), float(heading)])
-    cfg = fam.solver_config(params, t_max, dt)
-    if control_rate is not None:
-        cfg = replace(cfg, control_period=1.0 / control_rate)
-    cfg = replace(
-        cfg,
+    cfg = fam.solver_config(params, t_max, dt).for_run(
+        goal_tolerance=goal_tolerance,
         stall_window=stall_window,
         stall_distance=stall_distance,
-        stall_radius=max(goal_tolerance, 2.0 * stall_distance),
         max_wall_time=max_wall_time,
+        control_period=None if control_rate is None else 1.0 / control_rate,
     )
-    sol = simulate(system, p0, ctrl.initial_state(p0), cfg, monitor, progress)
-    arc = _unicycle_arc(sol.arc, sampled=control_rate is not None)
-    x0 = p0[:2]
-    off = np.zeros(2) if offset is None else np.asarray(offset, dtype=float)
-    return RunResult(
-        start=tuple(float(a + b) for a, b in zip(x0, off, strict=True)),
-        status=sol.status,
-        final_distance=final_distance(arc),
-        min_clearance=min_clearance(arc),
-        time=float(arc.t[-1]),
-        jumps=len(arc.jumps),
-        path_length=arc.path_length,
-        steps=sol.steps,
-        wall_time_s=time.perf_counter() - wall0,
-        arc=arc,
-        params=params,
-        neither_events=sol.neither_events,
-        termination=sol.termination,
+    return simulate_run(
+        UnicycleClosedLoop(
+            ctrl,
+            perception if perception is not None else map_perception(fam, world, params),
+            Unicycle(up.max_speed, up.max_turn_rate),
+        ),
+        world,
+        params,
+        p0,
+        ctrl.initial_state(p0),
+        cfg,
+        goal_tolerance=goal_tolerance,
+        offset=offset,
+        progress=progress,
+        wall0=wall0,
     )
 
 
@@ -350,36 +377,37 @@ def _unicycle_arc(arc: HybridArc, sampled: bool) -> HybridArc:
 def run_scenario(
     scenario: Scenario, progress: Callable[[float, float], None] | None = None
 ) -> ScenarioResult:
-    """Run every start of a scenario; ``progress(done, total)`` counts runs (fractional)."""
+    """Run every start of a scenario; ``progress(done, total)`` counts runs (fractional).
+
+    Each start is what :func:`hybridnav.assembly.assemble` makes of it."""
     from hybridnav.assembly import assemble
 
     n = len(scenario.starts)
-    sim = scenario.simulation
+    t_max = scenario.simulation.t_max
     runs: list[RunResult] = []
     for i in range(n):
+        wall0 = time.perf_counter()
         setup = assemble(scenario, i)
 
         def report(t: float, i: int = i) -> None:
             if progress is not None:
-                progress(i + min(t / sim.t_max, 1.0), float(n))
+                progress(i + min(t / t_max, 1.0), float(n))
 
-        if scenario.model == "unicycle":
-            start_fn: Callable[..., RunResult] = run_unicycle_start
-            model = {"heading": scenario.heading, "unicycle": scenario.unicycle}
-        else:
-            start_fn = run_family_start
-            model = {"max_speed": scenario.max_speed}
-        run = start_fn(
-            setup.family,
-            scenario.world,
-            setup.params,
-            setup.start,
-            perception=setup.perception,
-            progress=report,
-            **model,
-            **setup.run_options,
+        runs.append(
+            simulate_run(
+                setup.closed_loop(),
+                scenario.world,
+                setup.params,
+                setup.initial_state,
+                setup.controller.initial_state(setup.initial_state),
+                setup.solver,
+                goal_tolerance=setup.goal_tolerance,
+                offset=scenario.target,
+                progress=report,
+                wall0=wall0,
+                compiled=setup.compiled,
+            )
         )
-        runs.append(run)
         if progress is not None:
             progress(float(i + 1), float(n))
     return ScenarioResult(scenario.name, tuple(runs))

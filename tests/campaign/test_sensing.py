@@ -196,10 +196,10 @@ def _fingerprint_spec(c: Campaign) -> dict[str, Any]:
     the keys added later."""
     import json
 
-    from hybridnav.campaign import spec as sp
+    from hybridnav.campaign import model
 
     d = json.loads(json.dumps(c.normalized))
-    for key, default in sp._ADDED_DEFAULTS.items():
+    for key, default in model.ADDED_DEFAULTS.items():
         if d.get(key) == default:
             d.pop(key)
     return d

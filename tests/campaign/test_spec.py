@@ -8,6 +8,7 @@ from typing import Any
 import pytest
 import yaml
 
+from hybridnav.campaign.plan import runs_planned
 from hybridnav.campaign.spec import (
     GROUP_SEED_STRIDE,
     CampaignError,
@@ -49,7 +50,7 @@ def test_defaults_are_filled_in() -> None:
     assert g.starts.extent == 10.0  # the kind's extent
     (ctrl,) = c.controllers
     assert ctrl.name == "hybrid_convex_2d" and ctrl.worlds == ("convex_2d",)
-    assert c.runs_planned == 2 * 10
+    assert runs_planned(c) == 2 * 10
 
 
 def test_group_seeds_differ_by_default() -> None:
@@ -250,9 +251,9 @@ def test_tiny_spec_of_the_tests_is_valid(tiny_spec: dict[str, Any]) -> None:
 
 
 def _types(name: str) -> set[str]:
-    from hybridnav.campaign.spec import _shipped
+    from hybridnav.scenario import shipped_yaml_files
 
-    data = yaml.safe_load(_shipped()[name].read_text(encoding="utf-8"))
+    data = yaml.safe_load(shipped_yaml_files("campaigns")[name].read_text(encoding="utf-8"))
     return {c["type"] for c in data["controllers"]}
 
 
@@ -263,7 +264,7 @@ def test_shipped_campaigns_load(name: str) -> None:
         pytest.skip(f"{name} uses controllers not registered yet: {', '.join(sorted(missing))}")
     c = load_campaign(name)
     assert c.description
-    assert c.runs_planned > 0
+    assert runs_planned(c) > 0
 
 
 def test_the_1000_run_campaign_has_1000_runs_per_controller() -> None:

@@ -15,8 +15,8 @@ from hybridnav.campaign.worlds_nonconvex import (
     random_nonconvex_world_2d,
     random_start_points,
 )
+from hybridnav.control.admissibility import admissibility
 from hybridnav.geometry import Polygon
-from hybridnav.geometry.admissibility import admissibility
 from hybridnav.geometry.reshaping import reshape
 from hybridnav.world import World
 
@@ -60,7 +60,7 @@ def test_some_pairs_are_closer_than_2alpha_and_fuse(
     for _, _, w in worlds:
         sep = w.separations
         close = np.argwhere(np.triu(sep < 2 * ALPHA, 1))
-        rw = reshape(w, ALPHA)
+        rw = reshape(w.obstacles, w.workspace, ALPHA)
         for i, j in close:
             # a pair closer than 2α ends up in one connected modified obstacle (or both
             # in the wall's): Lemma 4.2 under Assumption 4.2
@@ -106,7 +106,7 @@ def test_each_shape_kind_is_a_simple_non_convex_polygon(kind: str) -> None:
 def test_starts_are_in_v_ra_or_w_ra(worlds: list[tuple[int, bool, World]]) -> None:
     outside_v = 0
     for seed, _, w in worlds[:6]:
-        rw = reshape(w, ALPHA)
+        rw = reshape(w.obstacles, w.workspace, ALPHA)
         rng = np.random.default_rng(seed)
         v = random_start_points(rng, w, 40, ALPHA, RA, reshaped=rw, min_target_distance=2.0)
         assert v.shape == (40, 2)

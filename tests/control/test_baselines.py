@@ -79,7 +79,7 @@ def test_single_mode_interface(ctrl: object) -> None:
     x = np.array([0.5, 2.4])
     perception = MapQueries(SPHERES)
     obs = perception.observe(x)
-    q = c.initial_state()  # type: ignore[attr-defined]
+    q = c.initial_state(x)  # type: ignore[attr-defined]
     assert q == BaselineState()
     assert c.mode(q) == 0  # type: ignore[attr-defined]
     assert c.in_flow_set(x, q, obs) and not c.in_jump_set(x, q, obs)  # type: ignore[attr-defined]
@@ -107,7 +107,7 @@ def test_apf_flow_is_minus_gradient_of_potential() -> None:
     apf = ArtificialPotentialField(1.0, 0.5, 1.0, 0.3)
     perception = MapQueries(U_TRAP)
     x = np.array([0.4, 2.6])
-    u = apf.flow(x, apf.initial_state(), perception.observe(x))
+    u = apf.flow(x, apf.initial_state(x), perception.observe(x))
     e = 1e-6
     fd = [
         -(

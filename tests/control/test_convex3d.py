@@ -279,7 +279,7 @@ def test_every_free_state_is_in_some_set() -> None:
 
 def test_remark_5_2_a_state_initialised_in_avoidance_jumps_at_once() -> None:
     x0 = at(1.7, (0.0, 0.0, 1.0))  # in the band but not in J_0
-    q0 = CTRL.initial_state(x0, m=1)
+    q0 = CTRL.mode_state(1, hit_point=x0)
     assert q0.m == 1 and q0.s == 0.0 and q0.h == tuple(x0)
     obs = PER.observe(x0)
     assert CTRL.in_jump_set(x0, q0, obs) and not CTRL.in_flow_set(x0, q0, obs)
@@ -288,7 +288,7 @@ def test_remark_5_2_a_state_initialised_in_avoidance_jumps_at_once() -> None:
     assert CTRL.in_flow_set(x0, q1, obs) and not CTRL.in_jump_set(x0, q1, obs)
     # from a point of J_0 the jump to m = 0 is followed by L_0: h = x(0), a = A(x(0))
     x0 = at(1.5, (-1.0, 0.3, 0.0))
-    u, q = CTRL.step(x0, CTRL.initial_state(x0, m=1), PER)
+    u, q = CTRL.step(x0, CTRL.mode_state(1, hit_point=x0), PER)
     assert q.m == 1 and q.s == 2.0 and q.h == tuple(x0)
     x_pi = x0 - np.array(PER.observe(x0)[2:5])
     assert q.a == pytest.approx(avoidance_axis(x0, x_pi))
@@ -303,7 +303,7 @@ def test_remark_5_2_in_a_simulation() -> None:
         return WORLD.clearance(x) - PARAMS.r, "reached" if np.linalg.norm(x) < 0.05 else None
 
     sol = simulate(
-        system, x0, CTRL.initial_state(x0, m=1), solver_config(PARAMS, 100.0, 0.05), monitor
+        system, x0, CTRL.mode_state(1, hit_point=x0), solver_config(PARAMS, 100.0, 0.05), monitor
     )
     assert sol.status == "reached"
     first = sol.arc.jumps[0]

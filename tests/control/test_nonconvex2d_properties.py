@@ -32,10 +32,10 @@ import shapely
 import shapely.affinity
 
 from hybridnav.campaign.worlds_nonconvex import NONCONVEX_SHAPES, random_nonconvex_shape
+from hybridnav.control.admissibility import admissibility
 from hybridnav.control.nonconvex2d import Nonconvex2DParams, reshaped_world
 from hybridnav.control.registry import family
 from hybridnav.geometry import Box, Polygon, Workspace
-from hybridnav.geometry.admissibility import admissibility
 from hybridnav.perception.reshaped2d import ReshapedMapPerception
 from hybridnav.perception.scan2d import SimulatedScanPerception
 from hybridnav.runner import RunResult, run_family_start

@@ -219,7 +219,8 @@ def test_polytope_projection_variational_inequality(seed: int) -> None:
         assert d == pytest.approx(float(np.linalg.norm(p - foot)), abs=1e-12 * scale)
         assert np.all(A @ foot <= b + 1e-12 * scale)  # Π ∈ P
         r = p - foot
-        assert np.max((V - foot) @ r) <= 1e-10 * scale * max(d, 1e-3)
+        # rounding: foot and p carry ~1e-16·scale each, times ‖V − foot‖ ≤ 2·scale
+        assert np.max((V - foot) @ r) <= 1e-10 * scale * max(d, 1e-3) + 1e-13 * scale**2
         # and no vertex nor face foot is closer
         assert d <= float(np.min(np.linalg.norm(V - p, axis=1))) + 1e-12
 

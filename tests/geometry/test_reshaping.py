@@ -1,5 +1,9 @@
 """Obstacle reshaping M(O_W, α) (4.4) and the admissibility of α (§4.3, SPEC §2).
 
+The reshaping (:mod:`hybridnav.geometry.reshaping`) takes shapes; the admissibility
+checks (:mod:`hybridnav.control.admissibility`, rules of the chapter-4 controller) take
+a world.  They are tested together because they share their worlds.
+
 The closing's properties (extensive, idempotent, convex obstacles kept, gaps filled
 exactly when the mathematics says so), bounded and unbounded worlds, fusion with the
 wall, Assumption 4.1, Lemma 4.3 and Assumption 4.2 with their reasons, the α scan, ε_h,
@@ -17,9 +21,7 @@ import shapely
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from hybridnav.geometry import Box, Disk, Ellipse, Polygon, Workspace
-from hybridnav.geometry import reshaping as reshaping_module
-from hybridnav.geometry.admissibility import (
+from hybridnav.control.admissibility import (
     admissibility,
     assumption_4_1,
     check_assumption_4_2,
@@ -28,6 +30,8 @@ from hybridnav.geometry.admissibility import (
     largest_admissible_alpha,
     path_components,
 )
+from hybridnav.geometry import Box, Disk, Ellipse, Polygon, Workspace
+from hybridnav.geometry import reshaping as reshaping_module
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.world import World
 
@@ -39,6 +43,11 @@ THRESHOLD_CORNERS = 2.0 * (math.sqrt(2.0) - 1.0)  # gap/α below which two corne
 def _scale(world: World) -> float:
     xmin, ymin, xmax, ymax = world.bounds(0.0)
     return max(1.0, xmax - xmin, ymax - ymin)
+
+
+def _reshape(world: World, alpha: float, quad_segs: int = 64) -> ReshapedWorld:
+    """M(O_W, α) of a world's shapes."""
+    return reshape(world.obstacles, world.workspace, alpha, quad_segs)
 
 
 def _poly(g: shapely.Polygon) -> Polygon:
@@ -110,7 +119,7 @@ def _mixed_world(bounded: bool) -> World:
 @pytest.mark.parametrize("bounded", [False, True])
 def test_closing_is_extensive(bounded: bool) -> None:
     world = _mixed_world(bounded)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     # GEOS chips convex corners (more for sharp ones, like the star's tips)
     tol = max(1e-5 * _scale(world), 3e-4 * ALPHA)
     for o in world.obstacles:
@@ -124,8 +133,8 @@ def test_closing_is_extensive(bounded: bool) -> None:
 @pytest.mark.parametrize("bounded", [False, True])
 def test_closing_is_idempotent(bounded: bool) -> None:
     world = _mixed_world(bounded)
-    rw = reshape(world, ALPHA)
-    rw2 = reshape(rw.to_world(), ALPHA)
+    rw = _reshape(world, ALPHA)
+    rw2 = reshape(rw.obstacles, rw.workspace, ALPHA)  # the modified shapes, reshaped again
     assert len(rw2.obstacles) == len(rw.obstacles)
     assert all(len(m) == 1 for m in rw2.members)
     tol = max(1e-5 * _scale(world), 5e-4 * ALPHA)
@@ -145,7 +154,7 @@ def test_convex_obstacles_farther_than_2alpha_are_unchanged() -> None:
     )
     world = World(obs)
     assert world.r_bar > 2 * ALPHA
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert len(rw.obstacles) == len(obs)
     assert sorted(rw.members) == [(0,), (1,), (2,), (3,)]
     tol = max(1e-5 * _scale(world), 3e-4 * ALPHA)
@@ -160,7 +169,7 @@ def test_convex_obstacles_farther_than_2alpha_are_unchanged() -> None:
 @pytest.mark.parametrize("ratio", [0.3, 1.0, 1.8, 1.98])
 def test_gap_between_parallel_faces_narrower_than_2alpha_is_filled(ratio: float) -> None:
     gap = ratio * ALPHA
-    rw = reshape(_parallel(gap), ALPHA)
+    rw = _reshape(_parallel(gap), ALPHA)
     assert len(rw.obstacles) == 1 and rw.members == ((0, 1),)
     mid = (5 + gap / 2, 4.0)
     assert rw.distance(*mid) == 0.0
@@ -175,7 +184,7 @@ def test_gap_between_parallel_faces_narrower_than_2alpha_is_filled(ratio: float)
 def test_gap_between_parallel_faces_wider_than_2alpha_is_not_filled(ratio: float) -> None:
     gap = ratio * ALPHA
     world = _parallel(gap)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert len(rw.obstacles) == 2
     mid = (5 + gap / 2, 4.0)
     assert rw.distance(*mid) == pytest.approx(gap / 2, abs=1e-6)
@@ -197,7 +206,7 @@ def test_two_right_angle_corners_fuse_only_below_2alpha_sqrt2_minus_1(
 ) -> None:
     gap = ratio * ALPHA
     world = _corners(gap)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     s = gap / math.sqrt(2.0)
     mid = (6 + s / 2, 6 + s / 2)
     assert (len(rw.obstacles) == 1) == fused
@@ -211,18 +220,17 @@ def test_two_right_angle_corners_fuse_only_below_2alpha_sqrt2_minus_1(
 
 def test_unbounded_world_fields() -> None:
     world = _corners(0.5)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert rw.workspace is None and rw.free.is_empty
     assert rw.alpha == ALPHA and rw.quad_segs == 64 and rw.free_components == 1
     assert rw.workspace_members == ()
     assert rw.scene.n_obstacles == 1
     assert rw.closed.area == pytest.approx(shapely.Polygon(rw.obstacles[0].vertex_array).area)
     assert rw.target_distance == pytest.approx(world.target_distance, abs=3e-4 * ALPHA)
-    assert rw.to_world().obstacles == rw.obstacles
 
 
 def test_empty_worlds() -> None:
-    rw = reshape(World(()), ALPHA)
+    rw = _reshape(World(()), ALPHA)
     assert rw.obstacles == () and rw.closed.is_empty and math.isinf(rw.target_distance)
     rep = admissibility(World(()), ALPHA, 0.3)
     assert rep.ok and math.isinf(rep.eps_h) and math.isinf(rep.delta_max)
@@ -230,7 +238,7 @@ def test_empty_worlds() -> None:
 
 def test_bounded_world_rounds_the_workspace_corners() -> None:
     world = World((), Workspace(Box((-5, -4), (5, 4))))
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert rw.obstacles == () and rw.workspace is not None
     # O^M_0 ∩ W is the four corners cut off by quarter circles of radius α
     assert rw.closed.area == pytest.approx((4.0 - math.pi) * ALPHA**2, rel=1e-3)
@@ -247,7 +255,7 @@ def test_obstacle_fusing_with_the_wall_joins_the_modified_workspace() -> None:
     near = Box((-2, 6 - 0.5 * ALPHA - 1.5), (2, 6 - 0.5 * ALPHA))  # 0.5α below the top wall
     far = Box((-1, -3), (1, -1))
     world = World((near, far), ws)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert rw.workspace_members == (0,)
     assert rw.members == ((1,),)
     assert rw.workspace is not None and not rw.workspace.is_convex
@@ -260,13 +268,13 @@ def test_free_pocket_enclosed_by_an_obstacle_is_filled() -> None:
     ring = shapely.box(0, 0, 8, 8).difference(shapely.box(1, 1, 7, 7))
     ring = ring.difference(shapely.box(3.8, -1, 4.2, 2))  # a 0.4 slit: filled
     world = World((_poly(ring).translated((4, 4)),))
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert len(rw.obstacles) == 1 and rw.free_components == 2
     assert rw.distance(8.0, 8.0) == 0.0
     rep = admissibility(world, ALPHA, 0.3)
     assert not rep.ok and not rep.w_alpha_connected and rep.w_alpha_components == 2
     bounded = World(world.obstacles, Workspace(Box((-2, -2), (16, 16))))
-    rwb = reshape(bounded, ALPHA)
+    rwb = _reshape(bounded, ALPHA)
     assert rwb.free_components == 2 and len(rwb.obstacles) == 1
     assert rwb.distance(8.0, 8.0) == 0.0 and rwb.closed.contains(shapely.Point(8, 8))
     assert rwb.free.covers(shapely.Point(0, 0))
@@ -276,15 +284,29 @@ def test_reshape_refuses_bad_input() -> None:
     world = _corners(0.5)
     for a in (0.0, -1.0, math.inf, math.nan):
         with pytest.raises(ValueError, match="alpha"):
-            reshape(world, a)
+            _reshape(world, a)
     with pytest.raises(ValueError, match="quad_segs"):
-        reshape(world, 1.0, quad_segs=0)
+        _reshape(world, 1.0, quad_segs=0)
     with pytest.raises(ValueError, match="empty"):
-        reshape(World((), Workspace(Box((-1, -1), (1, 1)))), 1.5)
-    from hybridnav.geometry import Sphere
+        _reshape(World((), Workspace(Box((-1, -1), (1, 1)))), 1.5)
+    from hybridnav.geometry import Box3D, Sphere, Workspace3D
 
-    with pytest.raises(ValueError, match="2D"):
-        reshape(World((Sphere((0, 0, 5), 1.0),)), 1.0)
+    with pytest.raises(ValueError, match="2D shapes: obstacle 1 is a Sphere"):
+        reshape((Box((1, 1), (2, 2)), Sphere((0, 0, 5), 1.0)), None, 1.0)
+    with pytest.raises(ValueError, match="2D shapes: the workspace is a Workspace3D"):
+        reshape((), Workspace3D(Box3D((-5, -5, -5), (5, 5, 5))), 1.0)
+    with pytest.raises(TypeError, match="not iterable"):
+        reshape(world, None, 1.0)  # type: ignore[arg-type]  # a World is not its shapes
+
+
+def test_reshape_takes_shapes_and_reexports_nothing_of_chapter_4() -> None:
+    """The geometry layer takes the obstacles and the workspace, not a World; the
+    admissibility of α lives with the chapter-4 controller."""
+    world = _mixed_world(True)
+    rw = reshape(list(world.obstacles), world.workspace, ALPHA)
+    assert rw.obstacles == _reshape(world, ALPHA).obstacles
+    for name in ("admissibility", "largest_admissible_alpha", "to_world"):
+        assert not hasattr(reshaping_module, name) and not hasattr(rw, name)
 
 
 # ----------------------------------------------------------------------------------
@@ -355,13 +377,13 @@ def test_assumption_4_2_fails_for_two_unfused_corners_closer_than_2alpha(ratio: 
 
 @pytest.mark.parametrize("ratio", [0.5, 2.05, 3.0])
 def test_assumption_4_2_holds_for_fused_or_far_corners(ratio: float) -> None:
-    rw = reshape(_corners(ratio * ALPHA), ALPHA)
+    rw = _reshape(_corners(ratio * ALPHA), ALPHA)
     assert check_assumption_4_2(rw).ok
 
 
 def test_assumption_4_2_fails_on_one_connected_modified_obstacle() -> None:
     world = _hook(1.2 * ALPHA)
-    rw = reshape(world, ALPHA)
+    rw = _reshape(world, ALPHA)
     assert len(rw.obstacles) == 1
     rb = check_assumption_4_2(rw)
     assert not rb.ok and rb.between == (0, 0)
@@ -370,7 +392,7 @@ def test_assumption_4_2_fails_on_one_connected_modified_obstacle() -> None:
     why = rb.reason(rw)
     assert why is not None and "two distinct closest points on O^M_1 (from O_1)" in why
     # the same shape with the corners 0.5 apart fuses there: no failure
-    assert check_assumption_4_2(reshape(_hook(0.5), ALPHA)).ok
+    assert check_assumption_4_2(_reshape(_hook(0.5), ALPHA)).ok
 
 
 def _projection_jumps(rw: ReshapedWorld, step: float, box: tuple[float, ...]) -> float:
@@ -397,7 +419,7 @@ def test_assumption_4_2_check_agrees_with_brute_force_projection() -> None:
     step = 0.04
     cases = [(_mixed_world(False), True), (_corners(1.4), False), (_hook(1.2), False)]
     for world, expect_ok in cases:
-        rw = reshape(world, ALPHA)
+        rw = _reshape(world, ALPHA)
         jump = _projection_jumps(rw, step, world.bounds(ALPHA))
         # polygonised arcs: jumps up to a chord (π/128·α) on the bisectors of chords
         brute_ok = jump < 4 * step + math.pi / 128 * ALPHA + 1e-9
@@ -456,6 +478,10 @@ def test_epsilon_h_hand_computed() -> None:
     assert epsilon_h(1.0, 0.6) == pytest.approx(0.4)
     assert delta_bound(1.0, 0.6) == pytest.approx(0.4)
     assert math.isnan(epsilon_h(0.5, 0.6)) and math.isnan(delta_bound(0.6, 0.6))
+    assert math.isinf(epsilon_h(math.inf, 0.6))  # no obstacle: no bound
+    from hybridnav.control import nonconvex2d
+
+    assert nonconvex2d.epsilon_h is epsilon_h  # one definition, the controller's defaults use it
     world = World((Box((1.0, -2), (3, 2)), Box((-4, -4), (-2, -2))))
     rep = admissibility(world, 0.9, 0.6)
     assert rep.ok, rep.reasons
@@ -465,15 +491,15 @@ def test_epsilon_h_hand_computed() -> None:
     assert "admissible" in rep.summary() and "ε_h = 0.4" in rep.summary()
 
 
-def test_admissibility_reuses_the_reshaped_world_and_is_reexported() -> None:
+def test_admissibility_reuses_the_reshaped_world() -> None:
     world = _mixed_world(True)
-    rw = reshape(world, 0.8)
-    rep = reshaping_module.admissibility(world, 0.8, 0.3, reshaped=rw)
+    rw = _reshape(world, 0.8)
+    rep = admissibility(world, 0.8, 0.3, reshaped=rw)
     assert rep.ok, rep.reasons
     assert rep.reshaped is rw
     with pytest.raises(ValueError, match="built with"):
         admissibility(world, 0.9, 0.3, reshaped=rw)
-    scan = reshaping_module.largest_admissible_alpha(world, 0.3, ratio=1.2, levels=0)
+    scan = largest_admissible_alpha(world, 0.3, ratio=1.2, levels=0)
     assert scan.best is not None and scan.alpha == scan.tested[-2][0]
     assert scan.first_failure is not None and scan.first_failure.alpha == scan.tested[-1][0]
 
@@ -595,7 +621,7 @@ def test_reshaped_distance_matches_independent_reference(
     Remark 4.2: V_0 is the union of the α-balls centred in W_α, each tangent to O^M)."""
     a = 0.8
     world = _polygon_world(bounded)
-    rw = reshape(world, a)
+    rw = _reshape(world, a)
     assert admissibility(world, a, 0.3, reshaped=rw).ok
     rng = np.random.default_rng(7)
     x0, y0, x1, y1 = world.bounds(a)

@@ -90,7 +90,7 @@ def test_ring_matches_the_map_reshaping_with_alpha_vr() -> None:
                      (2.2, -2.0), (2.2, -1.0), (1.0, -1.0)])  # a 0.6 m notch < 2vr
     world = World((u, notch))
     scene = world.scene
-    ref = ReshapedMapPerception(reshape(world, 0.7))
+    ref = ReshapedMapPerception(reshape(world.obstacles, world.workspace, 0.7))
     rng = np.random.default_rng(1)
     worst = 0.0
     n = 0

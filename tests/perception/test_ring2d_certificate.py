@@ -16,8 +16,8 @@ import pytest
 from numpy.typing import NDArray
 
 from hybridnav.campaign.worlds_nonconvex import random_nonconvex_world_2d
+from hybridnav.control.admissibility import admissibility
 from hybridnav.control.nonconvex2d import params_for_start, scan_perception, smallest_corner_angle
-from hybridnav.geometry.admissibility import admissibility
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.perception.reshaped2d import ReshapedMapPerception
 from hybridnav.perception.ring2d import RingScanPerception, corner_allowance, ring_center
@@ -36,7 +36,7 @@ more as v → α (measured ≤ 0.9 mm at v = 0.75 m)."""
 def _world(seed: int) -> tuple[World, ReshapedWorld]:
     rng = np.random.default_rng(seed)
     world = random_nonconvex_world_2d(rng, ALPHA, RA, n_obstacles=4, extent=5.0)
-    reshaped = reshape(world, ALPHA)
+    reshaped = reshape(world.obstacles, world.workspace, ALPHA)
     report = admissibility(world, ALPHA, RA, reshaped=reshaped)
     assert report.assumption_4_2 is True, report.reasons  # the loader's check
     return world, reshaped

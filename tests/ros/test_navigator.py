@@ -41,7 +41,8 @@ def _loop(rosmsg, nav, robot, goal=(0.0, 0.0), t_max=40.0, dt=0.02, scan_every=5
 @pytest.mark.parametrize("goal", [(0.0, 0.0), (3.0, -2.0)])
 def test_the_loop_goes_round_a_wall_to_the_goal(rosmsg, goal):
     """The controllers put the target at the origin: a goal elsewhere is a translation."""
-    nav = Navigator(NavigatorSettings(epsilon=0.1, kappa_r=0.15, goal_x=goal[0], goal_y=goal[1]))
+    nav = Navigator(NavigatorSettings.from_mapping(
+        {"epsilon": 0.1, "kappa_r": 0.15, "goal_x": goal[0], "goal_y": goal[1]}))
     robot = KinematicUnicycle(World((WALL,)), Lidar2D(range=1.0, resolution_deg=1.0),
                               radius=0.105, x=-1.4, y=0.05, theta=0.0)
     reached, modes = _loop(rosmsg, nav, robot, goal)
@@ -103,7 +104,7 @@ def test_a_new_goal_restarts_the_hybrid_state(rosmsg):
 
 
 def test_scans_shorter_than_2alpha_are_refused(rosmsg):
-    nav = Navigator(NavigatorSettings(alpha=0.3))
+    nav = Navigator(NavigatorSettings.from_mapping({"alpha": 0.3}))
     nav.on_odometry(rosmsg.odom(0.0, -1.0, 0.0, 0.0), 0.0)
     with pytest.raises(BadMessage, match="range_too_short"):
         nav.on_scan(rosmsg.scan(0.0, [0.5] * 360, range_max=0.5), 0.0)
@@ -127,7 +128,9 @@ def test_the_defaults_pass_the_unicycle_band_check_at_the_lidar_rate():
     Burger's does not (the unicycle check names the rate)."""
     nav = Navigator(NavigatorSettings())
     assert (nav.params.gamma, nav.params.gamma_s, nav.params.epsilon) == (0.16, 0.12, 0.12)
-    assert NavigatorSettings.from_mapping({"alpha": 1, "goal_x": 2}).alpha == 1.0
+    s = NavigatorSettings.from_mapping({"alpha": 1, "goal_x": 2})
+    assert s.controller["alpha"] == 1.0 and type(s.controller["alpha"]) is float
+    assert s.goal_x == 2.0 and type(s.goal_x) is float
     with pytest.raises(ParameterError, match="control_rate"):
         Navigator(NavigatorSettings(control_rate=0.5))
 

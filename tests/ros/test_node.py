@@ -280,19 +280,16 @@ def test_a_signal_stops_the_robot_before_the_node_exits(ros, signum):
 
 
 def test_parameters_are_declared_with_the_thesis_names_and_defaults(ros):
-    from dataclasses import asdict
-
-    from hybridnav.ros.navigator import NavigatorSettings
+    from hybridnav.ros.parameters import NavigatorSettings, node_parameters
 
     node = HybridnavNode(parameter_overrides=[Parameter("alpha", value=1)])  # int for float
     try:
-        want = asdict(NavigatorSettings(alpha=1.0))
-        for key in ("alpha", "epsilon", "rs", "kappa_s", "kappa_r", "gamma", "gamma_s",
-                    "delta", "kappa_nu", "kappa_omega", "max_speed", "max_turn_rate"):
-            assert node.get_parameter(key).value == want[key], key
-        names = [f for f in want]
-        for d in node.describe_parameters(names):
-            assert d.description, d.name
+        want = NavigatorSettings.from_mapping({"alpha": 1.0}).as_dict()
+        for key, value in want.items():
+            assert node.get_parameter(key).value == value, key
+        described = {p.name: p.description for p in node_parameters()}
+        for d in node.describe_parameters(list(want)):
+            assert d.description == described[d.name], d.name
         assert node.navigator.params.alpha == 1.0
     finally:
         node.close()

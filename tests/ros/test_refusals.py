@@ -24,7 +24,7 @@ from hybridnav.sensors.scan import LaserScan
 from hybridnav.world import World
 
 WALL = Polygon([(-0.9, -0.3), (-0.7, -0.3), (-0.7, 0.35), (-0.9, 0.35)])
-RS = NavigatorSettings().rs
+RS = NavigatorSettings().controller["rs"]
 FREE = [math.inf] * 360
 
 
@@ -34,7 +34,7 @@ def _robot():
 
 
 def _nav(**kw):
-    return Navigator(NavigatorSettings(epsilon=0.1, kappa_r=0.15, **kw))
+    return Navigator(NavigatorSettings.from_mapping({"epsilon": 0.1, "kappa_r": 0.15, **kw}))
 
 
 def _msg(rosmsg, t, scan):
@@ -265,7 +265,7 @@ def test_a_blind_rear_is_allowed_only_where_the_robot_cannot_reach_before_the_ne
     s = LaserScan(-math.radians(135), math.radians(1), np.full(271, math.inf), range_max=1.0)
     with pytest.raises(BadMessage, match="invalid_sector"):
         Navigator(NavigatorSettings()).rules.check(s)
-    rules = ScanRules.for_settings(NavigatorSettings(max_turn_rate=0.5),
+    rules = ScanRules.for_settings(NavigatorSettings.from_mapping({"max_turn_rate": 0.5}),
                                    NavigatorSettings().controller_params())
     assert math.degrees(rules.reach) == pytest.approx(90 + math.degrees(0.3))
     rules.check(s)

@@ -112,11 +112,17 @@ class State:
 class OracleController:
     """SPEC §1 region/flow/jump tests for the nearest obstacle (a test double)."""
 
+    modes = (0, 1, -1)
+    regions = ("outside", "back", "front", "side_1", "side_-1")
+
     def __init__(self, params: FakeParams) -> None:
         self.p = params
 
-    def initial_state(self) -> State:
+    def initial_state(self, x0: Any) -> State:
         return State(0, -1)
+
+    def mode_state(self, m: int, *, k: int = -1, hit_point: Any = None) -> State:
+        return State(m, k)
 
     def _terms(self, x: np.ndarray, obs: Observation) -> tuple[float, float]:
         n1, n2 = x[0] - obs.px, x[1] - obs.py
@@ -231,6 +237,8 @@ class FakeScenario:
     target: tuple[float, float]
     world: FakeWorld
     radius: float = 0.3
+    controller_type: str = "hybrid_convex_2d"
+    safety_margin: float = 0.1
 
 
 @dataclass

@@ -92,3 +92,31 @@ def test_real_scenario_end_to_end(tmp_path):
     result = runner.run_scenario(scenario)
     paths = write_run_figures(scenario, result, tmp_path)  # real controller and perception
     _check_pngs(paths, tmp_path, scenario.name)
+
+
+def test_the_family_chooses_the_figures(fk, tmp_path, disk_world, detour_arc):
+    from hybridnav.control.baselines.families import APFParams
+    from hybridnav.control.registry import family
+
+    apf = APFParams(r=0.3, rs=0.1, k_att=1.0, k_rep=0.5, rho0=0.5)
+    result = fk.FakeResult([fk.FakeRun(detour_arc, apf)])
+    # a baseline family declares its own figures: the paths and ‖x‖, no layers or regions
+    assert family("apf").figures == "hybridnav.viz.comparison:write_baseline_figures"
+    scenario = fk.FakeScenario("apf-run", (0.0, 0.0), disk_world, controller_type="apf")
+    paths = write_run_figures(scenario, result, tmp_path / "apf")
+    assert [p.name for p in paths] == ["apf-run-trajectory.png", "apf-run-norm.png"]
+    # a writer without a region map refuses a controller for one
+    with pytest.raises(TypeError):
+        write_run_figures(scenario, result, tmp_path / "apf", controller=object())
+
+
+def test_common_figures_of_a_family_that_declares_none(fk, tmp_path, disk_world, detour_arc):
+    from hybridnav.viz.figures import write_common_figures
+
+    # the parameters of such a family may have no band: only the scenario's r and rs are read
+    scenario = fk.FakeScenario("plain", (1.0, 2.0), disk_world, radius=0.25, safety_margin=0.05)
+    result = fk.FakeResult([fk.FakeRun(detour_arc, params=None)])
+    paths = write_common_figures(scenario, result, tmp_path)
+    assert [p.name for p in paths] == [f"plain-{k}.png" for k in ("trajectory", "distance", "norm")]
+    assert all(p.stat().st_size > 10_000 for p in paths)
+    assert not (tmp_path / "plain-regions.png").exists()

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from hybridnav.control.nonconvex2d import HybridNonconvex2D
+from hybridnav.control.registry import family
 from hybridnav.geometry import Disk
 from hybridnav.geometry.reshaping import reshape
 from hybridnav.perception.reshaped2d import ReshapedMapPerception
@@ -26,7 +27,6 @@ from hybridnav.scenario import Scenario, load_scenario
 from hybridnav.viz import write_run_figures
 from hybridnav.viz.nonconvex import (
     hit_points,
-    is_nonconvex_params,
     modified_distance,
     plot_distance_nonconvex,
     plot_trajectories_nonconvex,
@@ -271,7 +271,9 @@ def test_fused_obstacles_are_named_by_their_members() -> None:
 
 def test_write_run_figures_dispatches_to_chapter_4(tmp_path: Path) -> None:
     scenario, result = _run("fig4-7-map")
-    assert is_nonconvex_params(result.runs[0].params)
+    assert family(scenario.controller_type).figures == (
+        "hybridnav.viz.nonconvex:write_run_figures_nonconvex"
+    )
     paths = write_run_figures(scenario, result, tmp_path, resolution=80)
     assert [p.name for p in paths] == [f"fig4-7-map-{k}.png" for k in KINDS]
     for p in paths:
@@ -307,7 +309,7 @@ def test_virtual_ring_traces_the_modified_boundary(tmp_path: Path) -> None:
     multi = [p for p in positions if p.multiple]
     # the inward corners of ∂D_α: where O1 meets O2 on top and below, O2 meets O3
     assert len(multi) >= 3
-    rw = reshape(world, alpha)
+    rw = reshape(world.obstacles, world.workspace, alpha)
     (modified,) = rw.obstacles
     boundary = modified.to_shapely().exterior
     union = shapely.union_all([o.to_shapely() for o in world.obstacles])

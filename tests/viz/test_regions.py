@@ -110,7 +110,8 @@ def test_states_passed_to_the_controller(fk, disk_world, params):
             return super().in_flow_set(x, q, obs)
 
     per = fk.DiskPerception(disk_world)
-    region_grid(disk_world, params, 1, Spy(params), per, resolution=20, make_state=fk.State)
+    # the states are the controller's own, mode_state(m, k=obstacle), for each of its modes
+    region_grid(disk_world, params, 1, Spy(params), per, resolution=20)
     assert seen == {(0, 1), (1, 1), (-1, 1)}
 
 
@@ -175,3 +176,20 @@ def test_real_controller_paints_the_back_point_back():
             cell = g.cell(HAND_POINTS[name])
             assert (bool(g.flow[m][cell]), bool(g.jump[m][cell])) == fj, (name, m)
     assert elapsed < 10.0  # ~1 s here; generous for loaded machines
+
+
+def test_extended_front_is_classified_when_asked(fk, disk_world, params):
+    ctl, per = _fake(fk, disk_world, params)
+    g = region_grid(disk_world, params, 0, ctl, per, resolution=120)
+    assert not g.extended_front.any()  # not asked: an empty mask
+    g = region_grid(
+        disk_world, params, 0, ctl, per, resolution=120, extended_front=ctl.extended_front
+    )
+    front = g.cell(HAND_POINTS["front"])
+    side = g.cell(HAND_POINTS["side_1"])
+    assert g.extended_front[front] and not g.extended_front[side]
+    ax = Figure().add_subplot()
+    plot_region_map([ax], disk_world, params, 0, None, None, grid=g)
+    assert len(ax.collections) > 0 and any(
+        "E\\mathcal{R}_f" in t.get_text() for t in ax.get_legend().get_texts()
+    )

@@ -381,23 +381,24 @@ def test_write_run_figures_3d_writes_the_3d_set(tmp_path: Path, monkeypatch: Any
     assert not (tmp_path / "out" / "ball-regions.png").exists()
 
 
-def test_dimension_read_from_the_world_when_the_scenario_has_none(tmp_path: Path) -> None:
+def test_the_figures_are_chosen_by_the_family_not_guessed(tmp_path: Path) -> None:
     @dataclass
     class Bare:
         name: str
         target: tuple[float, float, float]
         world: Any
 
-    import hybridnav.viz.figures as figures
-
-    assert figures.scenario_dimension(Bare("x", (0, 0, 0), World((SPHERE,)))) == 3
-
-    @dataclass
-    class Flat:
-        obstacles: tuple[Any, ...] = ()
-        workspace: Any = None
-
-    assert figures.scenario_dimension(Bare("x", (0, 0, 0), Flat())) == 2
+    arc, _, _ = detour()
+    # a 3D world without a controller type: refused, not guessed from the world
+    with pytest.raises(TypeError, match="controller_type"):
+        write_run_figures(Bare("x", (0, 0, 0), World((SPHERE,))), Result([Run(arc)]), tmp_path)
+    with pytest.raises(ValueError, match="no controller family 'no_such_type'"):
+        write_run_figures(
+            Scenario3D("x", (0, 0, 0), World((SPHERE,)), controller_type="no_such_type"),
+            Result([Run(arc)]),
+            tmp_path,
+        )
+    assert not list(tmp_path.iterdir())
 
 
 @pytest.mark.parametrize("status", ["timeout"])

@@ -23,7 +23,7 @@ from hybridnav.viz import _draw, style
 from hybridnav.viz.figures import new_figure, save
 
 if TYPE_CHECKING:
-    from hybridnav.campaign.spec import Campaign
+    from hybridnav.campaign.model import Campaign
 
 __all__ = [
     "STATUS_COLORS",
@@ -218,7 +218,7 @@ def plot_stall_map(
     """One panel per controller over one world: each start coloured by how its run
     ended (reached, stalled, ...), so the stall sets of the baselines show against the
     hybrid controller's.  None when the campaign has no 2D world."""
-    from hybridnav.campaign.runner import world_and_starts
+    from hybridnav.campaign.plan import world_and_starts
 
     where = where if where is not None else representative_world(t, campaign)
     if where is None:

@@ -16,12 +16,14 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hybridnav.campaign.spec import Campaign, ControllerEntry, WorldGroup, run_seed
+from hybridnav.campaign.model import Campaign, ControllerEntry, WorldGroup, run_seed
 from hybridnav.scenario import FrozenMapping, Scenario, SensingSpec, SimulationSpec
+from hybridnav.scenario.spec import spec_from_model
 from hybridnav.world import World
 
 if TYPE_CHECKING:
@@ -37,6 +39,7 @@ __all__ = [
     "start_heading_deg",
     "world_document",
 ]
+
 
 def row_id(group: str, world_index: int, start_index: int, controller: str) -> str:
     """A file-name-safe id of a row's key: ``<group>-w<j>-s<k>-<controller>``."""
@@ -58,18 +61,7 @@ def start_heading_deg(campaign: Campaign, group: WorldGroup, j: int, k: int) -> 
 
 
 def _sensing_spec(campaign: Campaign, seed: int) -> SensingSpec:
-    s = campaign.sensing
-    given: dict[str, Any] = {
-        "type": s.type,
-        "range": s.range,
-        "resolution_deg": s.resolution_deg,
-        "noise_std": s.noise_std,
-        "seed": seed,
-        "elevation_resolution_deg": s.elevation_resolution_deg,
-        "smoothing_beams": s.smoothing_beams,
-        "dropout": s.dropout,
-    }
-    return SensingSpec(**given)
+    return replace(spec_from_model(SensingSpec, campaign.sensing), seed=seed)
 
 
 def run_scenario_of(

@@ -21,29 +21,38 @@ See docs/campaign-format.md for the format.  Shipped campaigns live in the packa
 from __future__ import annotations
 
 import difflib
-import hashlib
-import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any
 
-import numpy as np
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import ValidationError
 
-from hybridnav.campaign.kinds import KindParams, world_kind, world_kind_names
-from hybridnav.errors import ParameterError, ScenarioError
-from hybridnav.scenario import (
-    FrozenMapping,
-    _line_of,
-    _read_yaml,
-    _schema_error,
-    dotted,
-    sensing_key_rules,
-    shipped_yaml_files,
+from hybridnav.campaign.kinds import world_kind, world_kind_names
+from hybridnav.campaign.model import (
+    TOP_LEVEL_KEYS,
+    Campaign,
+    CampaignError,
+    CampaignFile,
+    CampaignSensing,
+    ControllerEntry,
+    ControllerModel,
+    StartsRule,
+    WorldGroup,
+    run_seed,
 )
+from hybridnav.control.registry import family, family_names
+from hybridnav.errors import ParameterError, ScenarioError
+from hybridnav.scenario import FrozenMapping, controller_key_model, sensing_key_rules
+from hybridnav.scenario.files import read_named_file, shipped_descriptions
+from hybridnav.scenario.messages import Checker, schema_error
+from hybridnav.scenario.rules import (
+    simulation_key_rules,
+    unicycle_key_rules,
+    unicycle_params,
+    unicycle_refusal,
+)
+from hybridnav.scenario.spec import spec_from_model
+from hybridnav.scenario.yaml_io import TOP_KEY, read_yaml
 
 __all__ = [
     "Campaign",
@@ -54,319 +63,19 @@ __all__ = [
     "list_campaigns",
     "load_campaign",
     "parse_campaign",
+    "run_seed",
 ]
+
+CAMPAIGNS_FOLDER = "campaigns"
+"""The package folder of the shipped campaigns (package data: ``hybridnav/campaigns``)."""
 
 GROUP_SEED_STRIDE = 1_000_000
 """Default seed of world group i: i × GROUP_SEED_STRIDE (so groups draw different worlds)."""
 
 
-class CampaignError(ScenarioError):
-    """A campaign file is invalid: ``file: key: rule (line N)``, as for scenarios."""
-
-
-# --------------------------------------------------------------------------------------
-# The schema.
-# --------------------------------------------------------------------------------------
-
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Name = Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.+-]+$")]
-
-
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
-
-
-class RobotModel(_Model):
-    """``robot``: the body radius r every run uses, an optional speed bound, and the
-    kinematic model (as in a scenario file; a unicycle's heading per start)."""
-
-    radius: NonNegative
-    max_speed: Positive | None = None
-    model: Literal["single_integrator", "unicycle"] = "single_integrator"
-    heading_deg: Annotated[float, Field(allow_inf_nan=False)] | Literal["random"] | None = None
-    """unicycle only: θ(0) in degrees for every start, or ``random`` (the default): drawn
-    per start, uniform in [−180, 180), from ``default_rng([seed + j, 2, k])``."""
-    max_turn_rate: Positive | None = None
-    kappa_nu: Positive | None = None
-    kappa_omega: Positive | None = None
-    n: Annotated[int, Field(ge=1)] | None = None
-
-
-UNICYCLE_ROBOT_KEYS = ("heading_deg", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
-"""The robot keys that apply to ``model: unicycle`` only."""
-
-
-MAX_BEAMS = 36_000
-"""The most beams a 2D scan (or azimuths of a 3D scan) may have: resolution ≥ 0.01°."""
-
-
-class SensingModel(_Model):
-    """``sensing``: how every run of the campaign perceives the world (as in a scenario
-    file, plus ``dropout``); ``seed`` is the campaign's noise seed, from which each run's
-    own seed is derived (:func:`run_seed`)."""
-
-    type: Literal["map", "lidar"] = "map"
-    range: Positive | None = None
-    resolution_deg: Annotated[float, Field(ge=360.0 / MAX_BEAMS, le=180.0)] | None = None
-    elevation_resolution_deg: Annotated[float, Field(ge=0.1, le=90.0)] | None = None
-    noise_std: NonNegative = 0.0
-    dropout: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
-    """The fraction of beams dropped (NaN), each independently (Lidar2D/Lidar3D.dropout)."""
-    smoothing_beams: Annotated[int, Field(ge=1)] | None = None
-    seed: Annotated[int, Field(ge=0)] = 0
-
-
-class SimulationModel(_Model):
-    """``simulation``: horizon, step, time model, goal tolerance and stall test of every
-    run (the keys of a scenario file's ``simulation``)."""
-
-    t_max: Positive = 200.0
-    dt: Positive = 0.01
-    goal_tolerance: Positive = 0.05
-    control_rate: Positive | None = None
-    """Hz: the sampled-data time model (sensor and control at this rate); None: continuous."""
-    stall_window: Positive | None = 10.0
-    stall_distance: Positive = 0.01
-
-
-class StartsModel(_Model):
-    """``worlds[].starts``: ``per_world`` random starts, or a ``grid`` of starts."""
-
-    per_world: Annotated[int, Field(ge=1)] | None = None
-    grid: Annotated[int, Field(ge=2)] | None = None
-    clearance: NonNegative = 0.5
-    """Least distance from a start to any obstacle and ∂W, beyond the robot radius."""
-    min_distance: NonNegative = 1.0
-    """Least distance from a start to the target."""
-    extent: Positive | None = None
-    """Half-width of the cube starts are drawn from (default: the kind's extent)."""
-    blocked_within: NonNegative | None = None
-    """Keep only starts whose straight path to the target passes within this distance of
-    an obstacle (so a run has to avoid it); None: any start."""
-
-
-class WorldGroupModel(_Model):
-    """One item of ``worlds``: ``count`` worlds of one kind, seeded."""
-
-    kind: str
-    name: Name | None = None
-    count: Annotated[int, Field(ge=1)] = 1
-    seed: Annotated[int, Field(ge=0)] | None = None
-    role: Literal["sample", "map"] = "sample"
-    params: dict[str, Any] = Field(default_factory=dict)
-    starts: StartsModel = Field(default_factory=StartsModel)
-
-
-class ControllerModel(_Model):
-    """One item of ``controllers``: a registered controller type and its keys."""
-
-    type: str
-    name: Name | None = None
-    safety_margin: Positive | None = None
-    params: dict[str, Any] = Field(default_factory=dict)
-    worlds: Annotated[list[str], Field(min_length=1)] | None = None
-    expect_reached: bool = False
-    expect_verdicts: bool = False
-
-
-class CampaignFile(_Model):
-    """The whole document."""
-
-    name: Name | None = None
-    description: str | None = None
-    robot: RobotModel
-    sensing: SensingModel = Field(default_factory=SensingModel)
-    simulation: SimulationModel = Field(default_factory=SimulationModel)
-    worlds: Annotated[list[WorldGroupModel], Field(min_length=1)]
-    controllers: Annotated[list[ControllerModel], Field(min_length=1)]
-
-
-TOP_LEVEL_KEYS = tuple(CampaignFile.model_fields)
-
-_ADDED_DEFAULTS: dict[str, Any] = {"sensing": SensingModel().model_dump()}
-_ADDED_SIMULATION_DEFAULTS: dict[str, Any] = {
-    k: v
-    for k, v in SimulationModel().model_dump().items()
-    if k in ("control_rate", "stall_window", "stall_distance")
-}
-_ADDED_ROBOT_DEFAULTS: dict[str, Any] = {"model": "single_integrator"} | {
-    k: None for k in UNICYCLE_ROBOT_KEYS
-}
-
-# --------------------------------------------------------------------------------------
-# The checked result.
-# --------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class StartsRule:
-    """How the starts of each world of a group are drawn (see :mod:`.kinds`)."""
-
-    per_world: int | None
-    grid: int | None
-    clearance: float
-    """Least distance to obstacles and ∂W, robot radius included (radius + the file's)."""
-    min_distance: float
-    extent: float
-    blocked_within: float | None = None
-    """Only starts x with min_i d(Ls(x, 0), O_i) ≤ this (None: any)."""
-
-
-@dataclass(frozen=True)
-class WorldGroup:
-    """``count`` worlds of one kind; world j is drawn with seed ``seed + j``."""
-
-    name: str
-    kind: str
-    dimension: int
-    count: int
-    seed: int
-    role: str
-    params: KindParams
-    starts: StartsRule
-
-    def world_seed(self, j: int) -> int:
-        """The seed of the group's world j."""
-        return self.seed + j
-
-
-@dataclass(frozen=True)
-class ControllerEntry:
-    """One controller of the campaign: a registered family with its keys."""
-
-    name: str
-    type: str
-    dimension: int
-    safety_margin: float | None
-    params: Mapping[str, Any] = field(hash=False)
-    worlds: tuple[str, ...]
-    """The groups it runs on."""
-    expect_reached: bool
-    expect_verdicts: bool = False
-    """The campaign exits with status 1 unless every verdict of every run of this
-    controller holds (a run it rejects does not count)."""
-
-
-@dataclass(frozen=True)
-class CampaignSensing:
-    """``sensing`` checked: the perception of every run.  A run's own noise seed is
-    :func:`run_seed` of ``seed`` and its key."""
-
-    type: str = "map"
-    range: float | None = None
-    resolution_deg: float | None = None
-    elevation_resolution_deg: float | None = None
-    noise_std: float = 0.0
-    dropout: float = 0.0
-    smoothing_beams: int | None = None
-    seed: int = 0
-
-
-def run_seed(sensing_seed: int, world_seed: int, start_index: int) -> int:
-    """The noise seed of one run: a 32-bit number drawn by ``numpy.random.SeedSequence``
-    from (the campaign's ``sensing.seed``, the world's seed, the start's index).
-
-    It depends on the run's world and start only, not on its place in the plan, so a
-    grown or reordered campaign keeps it; the controllers run on one world and start
-    see the same noise.  The run's scenario file (``violations/*.yaml``) carries it as
-    its ``sensing.seed``: its one start draws the same scans.
-    """
-    seq = np.random.SeedSequence([int(sensing_seed), int(world_seed), int(start_index)])
-    return int(seq.generate_state(1, dtype=np.uint32)[0])
-
-
-@dataclass(frozen=True)
-class Campaign:
-    """A validated campaign: what to run, and the fingerprint of what defines its rows."""
-
-    name: str
-    description: str
-    radius: float
-    max_speed: float | None
-    t_max: float
-    dt: float
-    goal_tolerance: float
-    groups: tuple[WorldGroup, ...]
-    controllers: tuple[ControllerEntry, ...]
-    normalized: Mapping[str, Any] = field(hash=False, repr=False)
-    """The file with every default filled in (JSON-ready)."""
-    source: Path | None = None
-    sensing: CampaignSensing = field(default_factory=CampaignSensing)
-    control_rate: float | None = None
-    """Hz of the sampled-data time model; None: the continuous model."""
-    stall_window: float | None = 10.0
-    stall_distance: float = 0.01
-    model: str = "single_integrator"
-    heading_deg: float | str | None = None
-    """model: unicycle: θ(0) in degrees, or ``"random"`` (per start); None otherwise."""
-    unicycle: Any = None
-    """model: unicycle: the :class:`~hybridnav.control.unicycle.UnicycleParams`."""
-
-    def group(self, name: str) -> WorldGroup:
-        for g in self.groups:
-            if g.name == name:
-                return g
-        raise KeyError(name)
-
-    @property
-    def fingerprint(self) -> str:
-        """A hash of what decides the rows' values.
-
-        Leaves out ``name``, ``description``, ``worlds[].count``, ``starts.per_world``,
-        ``expect_reached`` and ``expect_verdicts``: growing a campaign keeps its earlier
-        rows (world j's seed and the first k starts of a world do not depend on the
-        counts).  The keys added after the first campaigns (``sensing``, the unicycle's
-        robot keys, ``control_rate`` and the stall keys) count only when they differ
-        from their defaults, so the campaigns written before them keep their
-        fingerprint.
-        """
-        spec = json.loads(json.dumps(self.normalized))
-        # keys added after the first campaigns ran: at their defaults they are left out,
-        # so the rows of a campaign written before them keep their fingerprint
-        for key, default in _ADDED_DEFAULTS.items():
-            if spec.get(key) == default:
-                spec.pop(key)
-        for key, default in _ADDED_SIMULATION_DEFAULTS.items():
-            if spec["simulation"].get(key) == default:
-                spec["simulation"].pop(key)
-        for key, default in _ADDED_ROBOT_DEFAULTS.items():
-            if spec["robot"].get(key) == default:
-                spec["robot"].pop(key)
-        spec.pop("name", None)
-        spec.pop("description", None)
-        for g in spec["worlds"]:
-            g.pop("count", None)
-            g["starts"].pop("per_world", None)
-            if g["starts"].get("blocked_within") is None:  # added later: default left out
-                g["starts"].pop("blocked_within", None)
-        for c in spec["controllers"]:
-            c.pop("expect_reached", None)
-            c.pop("expect_verdicts", None)
-        blob = json.dumps(spec, sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(blob.encode()).hexdigest()[:16]
-
-    @property
-    def runs_planned(self) -> int:
-        """Rows the campaign has when complete (grid groups: counted from their worlds,
-        which needs the worlds; see :func:`hybridnav.campaign.runner.plan_tasks`)."""
-        from hybridnav.campaign.runner import plan_tasks
-
-        return len(plan_tasks(self))
-
-
 # --------------------------------------------------------------------------------------
 # Validation.
 # --------------------------------------------------------------------------------------
-
-
-class _Checker:
-    def __init__(self, file: str, node: yaml.Node | None) -> None:
-        self.file = file
-        self.node = node
-
-    def error(self, loc: tuple[str | int, ...], rule: str) -> CampaignError:
-        return CampaignError(self.file, dotted(loc), rule, line=_line_of(self.node, loc))
 
 
 def _as_campaign_error(e: ScenarioError) -> CampaignError:
@@ -386,7 +95,7 @@ def _plain(v: Any) -> Any:
     return v
 
 
-def _groups(doc: CampaignFile, radius: float, chk: _Checker) -> tuple[WorldGroup, ...]:
+def _groups(doc: CampaignFile, radius: float, chk: Checker) -> tuple[WorldGroup, ...]:
     out: list[WorldGroup] = []
     seen: dict[str, int] = {}
     known = world_kind_names()
@@ -398,7 +107,7 @@ def _groups(doc: CampaignFile, radius: float, chk: _Checker) -> tuple[WorldGroup
             params = kind.params_model.model_validate(g.params)
         except ValidationError as e:
             raise _as_campaign_error(
-                _schema_error(e, kind.params_model, chk.file, chk.node, ("worlds", i, "params"))
+                schema_error(e, kind.params_model, chk.file, chk.node, ("worlds", i, "params"))
             ) from None
         name = g.name if g.name is not None else g.kind
         if name in seen:
@@ -436,11 +145,8 @@ def _groups(doc: CampaignFile, radius: float, chk: _Checker) -> tuple[WorldGroup
 
 
 def _controllers(
-    doc: CampaignFile, groups: tuple[WorldGroup, ...], chk: _Checker
+    doc: CampaignFile, groups: tuple[WorldGroup, ...], chk: Checker
 ) -> tuple[ControllerEntry, ...]:
-    from hybridnav.control.registry import family, family_names
-    from hybridnav.scenario import controller_key_model
-
     available = tuple(sorted(family_names()))
     out: list[ControllerEntry] = []
     seen: dict[str, int] = {}
@@ -464,7 +170,7 @@ def _controllers(
                 keys_model.model_validate(c.params)
             except ValidationError as e:
                 raise _as_campaign_error(
-                    _schema_error(e, keys_model, chk.file, chk.node, (*loc, "params"))
+                    schema_error(e, keys_model, chk.file, chk.node, (*loc, "params"))
                 ) from None
         if c.worlds is not None:
             names = [g.name for g in groups]
@@ -503,7 +209,7 @@ def _controllers(
 
 
 def _sensing(
-    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: _Checker
+    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: Checker
 ) -> CampaignSensing:
     """``sensing`` against the rules of a scenario file's (a LiDAR needs its range; the
     LiDAR keys apply to a LiDAR only; smoothing is 2D only, elevation 3D only)."""
@@ -522,68 +228,24 @@ def _sensing(
                 ("sensing", "elevation_resolution_deg"),
                 "applies to a 3D range sensor only; the campaign has a 2D controller",
             )
-    return CampaignSensing(
-        type=s.type,
-        range=s.range,
-        resolution_deg=s.resolution_deg,
-        elevation_resolution_deg=s.elevation_resolution_deg,
-        noise_std=s.noise_std,
-        dropout=s.dropout,
-        smoothing_beams=s.smoothing_beams,
-        seed=s.seed,
-    )
+    return spec_from_model(CampaignSensing, s)
 
 
 def _robot_model(
-    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: _Checker
+    doc: CampaignFile, controllers: tuple[ControllerEntry, ...], chk: Checker
 ) -> tuple[float | str | None, Any]:
     """The unicycle's heading rule and :class:`UnicycleParams` (None for the single
-    integrator), with the robot keys checked against the model."""
-    from hybridnav.control.registry import family
-    from hybridnav.scenario import unicycle_controllers
-
+    integrator), with the robot keys checked against the model (as in a scenario file)."""
     robot = doc.robot
+    unicycle_key_rules(robot, chk)
     if robot.model != "unicycle":
-        for key in UNICYCLE_ROBOT_KEYS:
-            if getattr(robot, key) is not None:
-                raise chk.error(
-                    ("robot", key), f"applies to model: unicycle only (model is {robot.model})"
-                )
         return None, None
     for i, c in enumerate(controllers):
-        if not family(c.type).unicycle:
-            raise chk.error(
-                ("controllers", i, "type"),
-                f"model: unicycle runs with {' or '.join(unicycle_controllers())} "
-                f"(the 2D hybrid controllers, §4.7.1), not {c.type}",
-            )
-    from hybridnav.control.unicycle import UnicycleParams
-
-    given = {
-        k: getattr(robot, k)
-        for k in ("max_speed", "max_turn_rate", "kappa_nu", "kappa_omega", "n")
-        if getattr(robot, k) is not None
-    }
-    try:
-        unicycle = UnicycleParams(**given)
-    except ParameterError as e:
-        raise chk.error(("robot", e.key), e.rule) from None
+        refusal = unicycle_refusal(c.type)
+        if refusal is not None:
+            raise chk.error(("controllers", i, "type"), refusal)
     heading = robot.heading_deg if robot.heading_deg is not None else "random"
-    return heading, unicycle
-
-
-def _simulation_rules(doc: CampaignFile, chk: _Checker) -> None:
-    s = doc.simulation
-    if s.dt >= s.t_max:
-        raise chk.error(
-            ("simulation", "dt"), f"must be smaller than t_max = {s.t_max!r}, got {s.dt!r}"
-        )
-    if s.control_rate is not None and 1.0 / s.control_rate < s.dt:
-        raise chk.error(
-            ("simulation", "control_rate"),
-            f"the control period 1/control_rate = {1.0 / s.control_rate:.6g} s is shorter "
-            f"than the integration step dt = {s.dt!r} s",
-        )
+    return heading, unicycle_params(robot, chk)
 
 
 def _campaign_loc(key: str, i: int, given: ControllerModel) -> tuple[str | int, ...] | None:
@@ -602,13 +264,12 @@ def _campaign_loc(key: str, i: int, given: ControllerModel) -> tuple[str | int, 
     return None
 
 
-def _trial(campaign: Campaign, doc: CampaignFile, chk: _Checker) -> None:
+def _trial(campaign: Campaign, doc: CampaignFile, chk: Checker) -> None:
     """Each controller's parameters on the first world and start it runs on: a key
     the controller refuses there is reported at that key (a start it refuses is not an
     error of the file: such runs end as ``rejected``)."""
-    from hybridnav.campaign.runner import world_and_starts
+    from hybridnav.campaign.plan import world_and_starts
     from hybridnav.campaign.scenarios import loader_check, run_scenario_of
-    from hybridnav.control.registry import family
 
     for i, c in enumerate(campaign.controllers):
         g = campaign.group(c.worlds[0])
@@ -658,23 +319,23 @@ def parse_campaign(
     start.  Raises :class:`CampaignError` on the first rule broken.
     """
     try:
-        data, node = _read_yaml(text, file)
+        data, node = read_yaml(text, file)
     except ScenarioError as e:
         raise _as_campaign_error(e) from None
     if data is None:
         raise CampaignError(
-            file, "(top level)", "the file is empty; a campaign needs robot, worlds and controllers"
+            file, TOP_KEY, "the file is empty; a campaign needs robot, worlds and controllers"
         )
     if not isinstance(data, Mapping):
         raise CampaignError(
-            file, "(top level)", f"must be a mapping of keys ({', '.join(TOP_LEVEL_KEYS)})"
+            file, TOP_KEY, f"must be a mapping of keys ({', '.join(TOP_LEVEL_KEYS)})"
         )
     try:
         doc = CampaignFile.model_validate(data)
     except ValidationError as e:
-        raise _as_campaign_error(_schema_error(e, CampaignFile, file, node)) from None
-    chk = _Checker(file, node)
-    _simulation_rules(doc, chk)
+        raise _as_campaign_error(schema_error(e, CampaignFile, file, node)) from None
+    chk = Checker(file, node, CampaignError)
+    simulation_key_rules(doc.simulation, chk)
     groups = _groups(doc, doc.robot.radius, chk)
     controllers = _controllers(doc, groups, chk)
     sensing = _sensing(doc, controllers, chk)
@@ -745,11 +406,6 @@ def parse_campaign(
     return campaign
 
 
-def _shipped() -> dict[str, Traversable]:
-    """Shipped campaign files by name (the file stem)."""
-    return shipped_yaml_files("campaigns")
-
-
 def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
     """Load and validate a campaign file, or a shipped campaign by name.
 
@@ -759,48 +415,12 @@ def load_campaign(path_or_name: str | Path, *, trial: bool = True) -> Campaign:
     name (e.g. a campaign's output written with ``--out NAME``) does not hide a shipped
     campaign.
     """
-    label = str(path_or_name)
-    path = Path(path_or_name)
-    as_file = (
-        isinstance(path_or_name, Path)
-        or path.suffix in (".yaml", ".yml")
-        or "/" in label
-        or "\\" in label
-        or path.is_file()
+    text, name, source = read_named_file(
+        path_or_name, CAMPAIGNS_FOLDER, "campaign", CampaignError, directory_hides_shipped=False
     )
-    if as_file:
-        if not path.is_file():
-            rule = "is a directory, not a campaign file" if path.is_dir() else "no such file"
-            raise CampaignError(label, "file", rule)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError:
-            raise CampaignError(label, "file", "is not UTF-8 text") from None
-        except OSError as e:
-            raise CampaignError(label, "file", f"cannot be read: {e.strerror or e}") from None
-        return parse_campaign(text, label, name=path.stem, source=path, trial=trial)
-    shipped = _shipped().get(label)
-    if shipped is None and path.is_dir():
-        raise CampaignError(label, "file", "is a directory, not a campaign file")
-    if shipped is None:
-        names = ", ".join(sorted(_shipped())) or "none"
-        raise CampaignError(
-            label, "file", f"no such file, and no shipped campaign of that name (shipped: {names})"
-        )
-    src = Path(str(shipped)) if isinstance(shipped, Path) else None
-    return parse_campaign(
-        shipped.read_text(encoding="utf-8"), label, name=label, source=src, trial=trial
-    )
+    return parse_campaign(text, str(path_or_name), name=name, source=source, trial=trial)
 
 
 def list_campaigns() -> list[tuple[str, str]]:
     """The shipped campaigns as (name, description), sorted by name."""
-    out = []
-    for name, f in sorted(_shipped().items()):
-        try:
-            data = yaml.safe_load(f.read_text(encoding="utf-8"))
-        except yaml.YAMLError:
-            data = None
-        desc = data.get("description") if isinstance(data, Mapping) else None
-        out.append((name, " ".join(str(desc).split()) if desc else ""))
-    return out
+    return shipped_descriptions(CAMPAIGNS_FOLDER)

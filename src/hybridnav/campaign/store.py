@@ -29,7 +29,7 @@ from hybridnav.campaign.verdicts import VERDICT_NAMES
 from hybridnav.errors import HybridnavError
 
 if TYPE_CHECKING:
-    from hybridnav.campaign.spec import Campaign
+    from hybridnav.campaign.model import Campaign
 
 __all__ = [
     "COLUMNS",

@@ -27,7 +27,7 @@ from hybridnav.campaign.store import Table, n_rows, select
 from hybridnav.campaign.verdicts import VERDICT_NAMES
 
 if TYPE_CHECKING:
-    from hybridnav.campaign.spec import Campaign
+    from hybridnav.campaign.model import Campaign
 
 __all__ = [
     "STATUS_ORDER",

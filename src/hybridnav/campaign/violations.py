@@ -20,7 +20,7 @@ from hybridnav.campaign.store import Table, n_rows
 from hybridnav.campaign.verdicts import VERDICT_NAMES
 
 if TYPE_CHECKING:
-    from hybridnav.campaign.spec import Campaign
+    from hybridnav.campaign.model import Campaign
 
 __all__ = [
     "MAX_VIOLATION_FILES",
@@ -48,7 +48,7 @@ def violating_rows(t: Table) -> list[int]:
 
 def violation_scenario(campaign: Campaign, t: Table, i: int) -> dict[str, Any]:
     """The scenario file (a mapping) that reruns row i of the campaign's rows ``t``."""
-    from hybridnav.campaign.runner import world_and_starts
+    from hybridnav.campaign.plan import world_and_starts
     from hybridnav.campaign.scenarios import (
         run_scenario_of,
         scenario_document,

@@ -5,7 +5,7 @@ orientations.  They are placed by rules that aim at Assumptions 4.1–4.2 and Le
 (every slot or opening is either clearly narrower than 2α, so the closing fills it, or
 clearly wider; two obstacles are either more than 2α apart or placed a small gap from
 each other — or from the wall — so that they fuse), and every world is then *checked*
-with :func:`hybridnav.geometry.admissibility.admissibility`: an obstacle whose addition
+with :func:`hybridnav.control.admissibility.admissibility`: an obstacle whose addition
 makes α inadmissible is rejected and drawn again.
 """
 
@@ -19,8 +19,8 @@ import shapely
 import shapely.affinity
 from numpy.typing import NDArray
 
+from hybridnav.control.admissibility import admissibility
 from hybridnav.geometry import Box, Polygon, Workspace
-from hybridnav.geometry.admissibility import admissibility
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.world import World
 
@@ -332,7 +332,7 @@ def random_start_points(
     r = float(ra)
     rw: ReshapedWorld | None = None
     if region == "V_ra":
-        rw = reshape(world, alpha) if reshaped is None else reshaped
+        rw = reshape(world.obstacles, world.workspace, alpha) if reshaped is None else reshaped
     if world.workspace is not None:
         x0, y0, x1, y1 = world.workspace.bounds
     elif extent is not None:

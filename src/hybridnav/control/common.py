@@ -133,8 +133,15 @@ def band_keeping_vector(
     (3.5)); λ = 1 a purely radial move away from the obstacle, λ = −1 towards it.  The
     one band-keeping field of the chapter-3 and chapter-4 controllers and the unicycle.
     """
-    n1 = x1 - obs.px
-    n2 = x2 - obs.py
+    return band_keeping_xy(x1, x2, m, obs.px, obs.py, lam)
+
+
+def band_keeping_xy(
+    x1: float, x2: float, m: int, px: float, py: float, lam: float
+) -> tuple[float, float]:
+    """:func:`band_keeping_vector` with Π = (px, py) (numba compiles this one too)."""
+    n1 = x1 - px
+    n2 = x2 - py
     nn = math.hypot(n1, n2)
     if nn == 0.0 or not math.isfinite(nn):
         return (0.0, 0.0)

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hybridnav.control.base import HybridController, PointLike, UnicycleTracking
 from hybridnav.control.common import (
     DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
@@ -37,10 +38,11 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.family import ControllerFamily
 from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import SolverConfig
-from hybridnav.perception.base import Observation, Perception2D
+from hybridnav.perception.base import Observation
 from hybridnav.world import World, obstacle_label
 
 TIE_TOLERANCE = 1e-9
@@ -147,8 +149,11 @@ def band_keeping_lambda(rho: float, gamma_a: float) -> float:
     return BAND_KEEPING_LAMBDA_MAX * (gamma_a - rho) / gamma_a
 
 
-class HybridConvex2D:
+class HybridConvex2D(HybridController[ConvexState, Observation]):
     """The hybrid controller (3.4) with sets (3.14)–(3.21) and jump map (3.22)–(3.27)."""
+
+    modes = (0, 1, -1)
+    regions = REGIONS
 
     def __init__(self, params: Convex2DParams) -> None:
         self.params = params
@@ -163,13 +168,19 @@ class HybridConvex2D:
 
     # -- hybrid-system interface ---------------------------------------------------------
 
-    def initial_state(self) -> ConvexState:
+    def initial_state(self, x0: PointLike) -> ConvexState:
         """ξ(0, 0) has m = 0 (Algorithm 1); k is set at the first jump."""
         return ConvexState(0, -1)
 
-    def mode(self, q: ConvexState) -> int:
-        """The mode indicator m of a discrete state."""
-        return q.m
+    def mode_state(
+        self, m: int, *, k: int = -1, hit_point: PointLike | None = None
+    ) -> ConvexState:
+        """(m, k): chapter 3 keeps the avoided obstacle, no hit point."""
+        return ConvexState(m, k)
+
+    def unicycle_tracking(self) -> UnicycleTracking:
+        """The unicycle tracks u (3.4a) itself (§4.7.1 applied to chapter 3)."""
+        return UnicycleTracking()
 
     def flow(self, x: NDArray[np.float64], q: ConvexState, obs: Observation) -> tuple[float, float]:
         """u(x, m) = −κσx + κ(1 − σ)v(x, m), (3.4a), with v (3.5) and σ (3.6)."""
@@ -223,15 +234,6 @@ class HybridConvex2D:
         γs ≤ 0, where η ≡ 1 and the robot would never turn.
         """
         return min(max(obs.d - self._ra, 0.1 * self.params.gamma), self.params.gamma)
-
-    def step(
-        self, x: NDArray[np.float64], q: ConvexState, perception: Perception2D
-    ) -> tuple[tuple[float, float], ConvexState]:
-        """One control update as a robot runs it: jump if ξ ∈ J, then u (Algorithm 1)."""
-        obs = perception.observe(x)
-        if self.in_jump_set(x, q, obs):
-            q = self.jump(x, q, obs)
-        return self.flow(x, q, obs), q
 
     # -- the thesis's objects ------------------------------------------------------------
 
@@ -774,3 +776,22 @@ def check_report(
         },
         "s": [list(q.s) for q in per_start],
     }
+
+
+FAMILY = ControllerFamily(
+    name="hybrid_convex_2d",
+    dimension=2,
+    params_for_start=params_for_start,
+    check_report=check_report,
+    make_controller=HybridConvex2D,
+    solver_config=solver_config,
+    sampled_data_check=sampled_data_check,
+    sensing_defaults=sensing_defaults,
+    noise_check=noise_check,
+    keys=KEYS,
+    unicycle=True,
+    summary="chapter 3: convex obstacles in the plane (Algorithms 1–2)",
+    figures="hybridnav.viz.figures:write_run_figures_convex2d",
+    compiled_law="hybridnav.control._convex2d_law:compiled_law",
+)
+"""``controller.type: hybrid_convex_2d`` (entry point ``hybridnav.controllers``)."""

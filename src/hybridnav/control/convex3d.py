@@ -46,8 +46,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba.extending import register_jitable
 from numpy.typing import NDArray
 
+from hybridnav.control.base import HybridController, PointLike
 from hybridnav.control.common import (
     DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
@@ -59,6 +61,7 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.family import ControllerFamily
 from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Sphere
@@ -89,8 +92,11 @@ DEFAULT_KAPPA = 0.5
 
 
 # -- the thesis's linear algebra -----------------------------------------------------------
+# (register_jitable: plain Python here, and compiled as they are by the episode kernel's
+# chapter-5 law, control/_convex3d_law.py)
 
 
+@register_jitable
 def cross(p: Sequence[float], q: Sequence[float]) -> Vec3:
     """p × q."""
     return (
@@ -120,12 +126,14 @@ def projection_matrix(a: Sequence[float]) -> NDArray[np.float64]:
     return np.eye(3) - np.outer(av, av) / float(av @ av)
 
 
+@register_jitable
 def project(a: Sequence[float], p: Sequence[float]) -> Vec3:
     """P(a)p = p − a(aᵀp)/‖a‖², (5.7), without building the matrix."""
     c = (a[0] * p[0] + a[1] * p[1] + a[2] * p[2]) / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
     return (p[0] - c * a[0], p[1] - c * a[1], p[2] - c * a[2])
 
 
+@register_jitable
 def rotate(a: Sequence[float], p: Sequence[float]) -> Vec3:
     """R(a)p = a(aᵀp) + a × p: p rotated by π/2 about the unit vector a (§5.3.1)."""
     c = a[0] * p[0] + a[1] * p[1] + a[2] * p[2]
@@ -133,6 +141,7 @@ def rotate(a: Sequence[float], p: Sequence[float]) -> Vec3:
     return (c * a[0] + w[0], c * a[1] + w[1], c * a[2] + w[2])
 
 
+@register_jitable
 def eta(rho: float, gamma_a: float, gamma_s: float) -> float:
     """η of (5.8) on ϱ = d(x, O_W) − ra, with values in [−1, 1] (SPEC §3).
 
@@ -145,6 +154,7 @@ def eta(rho: float, gamma_a: float, gamma_s: float) -> float:
     return 1.0 - (rho - gamma_a) / (0.5 * (gamma_s - gamma_a))
 
 
+@register_jitable
 def perpendicular_axis(x: Sequence[float]) -> Vec3:
     """A unit vector of P⊥(x) (5.23), deterministically: the one closest to e_z.
 
@@ -164,6 +174,7 @@ def perpendicular_axis(x: Sequence[float]) -> Vec3:
     raise AssertionError("unreachable: x cannot be parallel to two orthogonal axes")
 
 
+@register_jitable
 def avoidance_axis(x: Sequence[float], x_pi: Sequence[float]) -> Vec3:
     """A(x) of (5.22): x × xπ/‖x × xπ‖, or :func:`perpendicular_axis` when x × xπ = 0.
 
@@ -240,8 +251,12 @@ class State3D:
 # -- the controller ---------------------------------------------------------------------------
 
 
-class HybridConvex3D:
+class HybridConvex3D(HybridController[State3D, Observation3D]):
     """The hybrid controller (5.5) with sets (5.9)–(5.19) and update law (5.20)–(5.24)."""
+
+    dimension = 3
+    modes = (0, 1)
+    max_consecutive_jumps = MAX_CONSECUTIVE_JUMPS
 
     def __init__(self, params: Convex3DParams) -> None:
         self.params = params
@@ -258,21 +273,27 @@ class HybridConvex3D:
 
     # -- hybrid-system interface ---------------------------------------------------------
 
-    def initial_state(self, x0: Sequence[float] | None = None, m: int = 0) -> State3D:
-        """ξ(0, 0): mode m (0 by default), h = x(0) ∈ W_ra, a ∈ P⊥(x(0)), s = s0.
+    def initial_state(self, x0: PointLike) -> State3D:
+        """ξ(0, 0): m = 0, h = x(0) ∈ W_ra, a ∈ P⊥(x(0)), s = s0."""
+        return self.mode_state(0, hit_point=x0)
+
+    def mode_state(
+        self, m: int, *, k: int = -1, hit_point: PointLike | None = None
+    ) -> State3D:
+        """(m, h, a, s0) with a ∈ P⊥(h) (h = 0 and the reference axis when none is given).
 
         With m = 1 the state lies in J_s (5.18) and jumps to m = 0 at once (Remark 5.2).
         """
         if m not in (0, 1):
             raise ValueError(f"m must be 0 or 1, got {m!r}")
-        if x0 is None:
+        if hit_point is None:
             return State3D(m, (0.0, 0.0, 0.0), REFERENCE_AXIS, S0)
-        h = (float(x0[0]), float(x0[1]), float(x0[2]))
+        h = (float(hit_point[0]), float(hit_point[1]), float(hit_point[2]))
         return State3D(m, h, perpendicular_axis(h), S0)
 
-    def mode(self, q: State3D) -> int:
-        """The mode indicator m of a discrete state."""
-        return q.m
+    def hit_point(self, q: State3D) -> Vec3:
+        """h of (5.5b)."""
+        return q.h
 
     def flow(self, x: NDArray[np.float64], q: State3D, obs: Observation3D) -> Vec3:
         """u(ξ) = −κs(1 − m)x + κr m v(x, a), (5.5a)."""
@@ -302,19 +323,6 @@ class HybridConvex3D:
             x_pi = (h[0] - obs.px, h[1] - obs.py, h[2] - obs.pz)
             return State3D(1, h, avoidance_axis(h, x_pi), q.s + 1.0)
         return State3D(0, q.h, q.a, q.s + 1.0)
-
-    def step(self, x: NDArray[np.float64], q: State3D, perception: Any) -> tuple[Vec3, State3D]:
-        """One control update as a robot runs it (Algorithm 5, steps 3–28).
-
-        Jumps while ξ ∈ J (jump priority; at most two in a row: Remark 5.2's jump to
-        m = 0 may land in J_0), then returns u and the new discrete state.
-        """
-        obs = perception.observe(x)
-        for _ in range(MAX_CONSECUTIVE_JUMPS):
-            if not self.in_jump_set(x, q, obs):
-                break
-            q = self.jump(x, q, obs)
-        return self.flow(x, q, obs), q
 
     # -- the thesis's objects ------------------------------------------------------------
 
@@ -926,3 +934,36 @@ KEYS = check_unique(
 
 CONTROLLER_KEYS = key_names(KEYS)
 """Their names."""
+
+
+FAMILY = ControllerFamily(
+    name="hybrid_convex_3d",
+    dimension=3,
+    params_for_start=params_for_start,
+    check_report=check_report,
+    make_controller=HybridConvex3D,
+    solver_config=solver_config,
+    sampled_data_check=sampled_data_check,
+    lidar_check=exit_margin_rule,
+    keys=KEYS,
+    summary="chapter 5: convex obstacles in space (Algorithm 5)",
+    figures="hybridnav.viz.figures:write_run_figures_3d",
+    compiled_law="hybridnav.control._convex3d_law:compiled_law",
+)
+"""``controller.type: hybrid_convex_3d`` (entry point ``hybridnav.controllers``)."""
+
+SPHERE_FAMILY = ControllerFamily(
+    name="hybrid_sphere_3d",
+    dimension=3,
+    params_for_start=sphere_params_for_start,
+    check_report=sphere_check_report,
+    make_controller=HybridSphere3D,
+    solver_config=solver_config,
+    sampled_data_check=sampled_data_check,
+    lidar_check=exit_margin_rule,
+    keys=KEYS,
+    summary="chapter 5.5: sphere worlds, the law v_s = R(a)P(a)xπ",
+    figures="hybridnav.viz.figures:write_run_figures_3d",
+    compiled_law="hybridnav.control._convex3d_law:compiled_sphere_law",
+)
+"""``controller.type: hybrid_sphere_3d`` (entry point ``hybridnav.controllers``)."""

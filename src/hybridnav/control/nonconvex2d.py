@@ -59,6 +59,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hybridnav.control.admissibility import admissibility, epsilon_h, largest_admissible_alpha
+from hybridnav.control.base import HybridController, PointLike, UnicycleTracking
 from hybridnav.control.common import (
     DWELL_TIME,
     MAX_CONSECUTIVE_JUMPS,
@@ -67,11 +69,12 @@ from hybridnav.control.common import (
     finite_positive,
     jump_settings,
 )
+from hybridnav.control.family import ControllerFamily
 from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.hybrid.solver import SolverConfig
-from hybridnav.perception.base import Observation, Perception2D
+from hybridnav.perception.base import Observation
 from hybridnav.perception.ring2d import DEFAULT_CORNER_ANGLE
 from hybridnav.world import World
 
@@ -136,8 +139,11 @@ class NonconvexState:
     hit_point: tuple[float, float] = (math.nan, math.nan)
 
 
-class HybridNonconvex2D:
+class HybridNonconvex2D(HybridController[NonconvexState, Observation]):
     """The hybrid controller (4.10) with sets (4.19)–(4.26) and jump map (4.27)–(4.28)."""
+
+    modes = (0, 1, -1)
+    regions = REGIONS
 
     def __init__(self, params: Nonconvex2DParams) -> None:
         self.params = params
@@ -152,15 +158,32 @@ class HybridNonconvex2D:
 
     # -- hybrid-system interface ---------------------------------------------------------
 
-    def initial_state(self, x0: Sequence[float] | None = None) -> NonconvexState:
+    def initial_state(self, x0: PointLike) -> NonconvexState:
         """ξ(0, 0) = (x(0), x(0), 0): move-to-target, h = x(0) (Theorem 4.1)."""
-        if x0 is None:
-            return NonconvexState(0)
         return NonconvexState(0, (float(x0[0]), float(x0[1])))
 
-    def mode(self, q: NonconvexState) -> int:
-        """The mode indicator m of a discrete state."""
-        return q.m
+    def mode_state(
+        self, m: int, *, k: int = -1, hit_point: PointLike | None = None
+    ) -> NonconvexState:
+        """(h, m): chapter 4 keeps the hit point (NaN when none is given)."""
+        if hit_point is None:
+            return NonconvexState(m)
+        return NonconvexState(m, (float(hit_point[0]), float(hit_point[1])))
+
+    def hit_point(self, q: NonconvexState) -> tuple[float, float]:
+        """h of (4.10)."""
+        return q.hit_point
+
+    def unicycle_tracking(self) -> UnicycleTracking:
+        """In avoidance the unicycle tracks κr·v_d (4.44) in the γ-band; in move-to-target
+        the progress gate keeps ‖x‖ ≤ ‖h‖ − ε; the turn is decisive (§4.7.1)."""
+        p = self.params
+        return UnicycleTracking(
+            band_speed=float(p.kappa_r),
+            band_gamma=float(p.gamma),
+            progress_epsilon=float(p.epsilon),
+            decisive_turn=True,
+        )
 
     def flow(
         self, x: NDArray[np.float64], q: NonconvexState, obs: Observation
@@ -197,15 +220,6 @@ class HybridNonconvex2D:
         if q.m == 0:
             return NonconvexState(self.params.direction, (float(x[0]), float(x[1])))
         return NonconvexState(0, q.hit_point)
-
-    def step(
-        self, x: NDArray[np.float64], q: NonconvexState, perception: Perception2D
-    ) -> tuple[tuple[float, float], NonconvexState]:
-        """One control update as a robot runs it: jump if ξ ∈ J, then u (Algorithm 3)."""
-        obs = perception.observe(x)
-        if self.in_jump_set(x, q, obs):
-            q = self.jump(x, q, obs)
-        return self.flow(x, q, obs), q
 
     # -- the thesis's objects ------------------------------------------------------------
 
@@ -349,12 +363,6 @@ DEFAULT_SAFETY_MARGIN = 0.1
 """rs when the file gives none: the thesis's value in every chapter-4 simulation."""
 
 
-def epsilon_h(target_distance: float, ra: float) -> float:
-    """ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra), the bound of Lemma 4.5 (4.23)."""
-    d0 = target_distance
-    return math.sqrt(max(d0 * d0 - ra * ra, 0.0)) - (d0 - ra)
-
-
 def reshaped_world(world: World, alpha: float) -> ReshapedWorld:
     """M(O_W, α) of ``world``, memoised per (world, α): every start of a scenario and
     every run of a campaign world shares one reshaping (it takes milliseconds)."""
@@ -363,7 +371,7 @@ def reshaped_world(world: World, alpha: float) -> ReshapedWorld:
 
 @lru_cache(maxsize=16)
 def _reshape_cached(world: World, alpha: float) -> ReshapedWorld:
-    return reshape(world, alpha)
+    return reshape(world.obstacles, world.workspace, alpha)
 
 
 def _target_distance(reshaped: ReshapedWorld) -> float:
@@ -386,8 +394,47 @@ def params_for_start(
     (Lemma 4.3 leaves it to the user; ``hybridnav check`` reports the admissible range);
     γ = (α − ra)/2; γs = γ/2 (or β − ra when ``beta`` is given, Algorithm 4); κs = 0.5,
     κr = 2 (Fig. 4.16); ε = ε_h/2 (4.23); δ = (d(0, O^M) − ra)/2; direction = +1.
+    The rules that need no map are :func:`params_from_keys`'s; this adds the world's:
+    α admissible (Assumptions 4.1–4.2, Lemma 4.3), the target in int V_ra (Lemma 4.4),
+    ε ≤ ε_h and δ < d(0, O^M) − ra, and the start in V_ra (Theorem 4.1).
     Raises :class:`ParameterError` naming the key and the rule that failed.
     """
+    rs, alpha = _margin_and_alpha(radius, safety_margin, overrides)
+    ra = radius + rs
+    try:
+        reshaped = reshaped_world(world, alpha)
+    except ValueError as e:
+        raise ParameterError("alpha", str(e)) from None
+    require_4_2 = overrides.get("require_assumption_4_2", True)
+    if not isinstance(require_4_2, bool):
+        raise ParameterError(
+            "require_assumption_4_2", f"must be true or false, got {require_4_2!r}"
+        )
+    check_admissible(world, reshaped, ra, require_assumption_4_2=require_4_2)
+    d0 = _target_distance(reshaped)
+    if not d0 > ra:
+        raise ParameterError(
+            "alpha",
+            f"the target is {d0:.6g} from the reshaped obstacles M(O_W, α), not farther than "
+            f"ra = {ra:.6g}: 0 ∉ int V_ra (Lemma 4.4); choose a smaller α",
+        )
+    params = params_from_keys(
+        radius,
+        safety_margin,
+        overrides,
+        target_distance=d0,
+        reshaped=reshaped,
+        corner_angle=smallest_corner_angle(world),
+    )
+    check_start(world, reshaped, ra, (float(start[0]), float(start[1])))
+    return params
+
+
+def _margin_and_alpha(
+    radius: float, safety_margin: float | None, overrides: Mapping[str, Any]
+) -> tuple[float, float]:
+    """(rs, α), checked: the keys declared (:data:`KEYS`), r ≥ 0, rs > 0, α given and
+    α > ra (Lemma 4.3) — what the reshaping M(O_W, α) needs before it is built."""
     unknown = set(overrides) - CONTROLLER_KEYS
     if unknown:
         key = sorted(unknown)[0]
@@ -414,23 +461,33 @@ def params_for_start(
         raise ParameterError(
             "alpha", f"α = {alpha:.6g} must exceed ra = r + rs = {ra:.6g} (Lemma 4.3)"
         )
-    try:
-        reshaped = reshaped_world(world, alpha)
-    except ValueError as e:
-        raise ParameterError("alpha", str(e)) from None
-    require_4_2 = overrides.get("require_assumption_4_2", True)
-    if not isinstance(require_4_2, bool):
-        raise ParameterError(
-            "require_assumption_4_2", f"must be true or false, got {require_4_2!r}"
-        )
-    check_admissible(world, reshaped, ra, require_assumption_4_2=require_4_2)
-    d0 = _target_distance(reshaped)
-    if not d0 > ra:
-        raise ParameterError(
-            "alpha",
-            f"the target is {d0:.6g} from the reshaped obstacles M(O_W, α), not farther than "
-            f"ra = {ra:.6g}: 0 ∉ int V_ra (Lemma 4.4); choose a smaller α",
-        )
+    return rs, alpha
+
+
+def params_from_keys(
+    radius: float,
+    safety_margin: float | None,
+    overrides: Mapping[str, Any],
+    *,
+    target_distance: float | None = None,
+    reshaped: ReshapedWorld | None = None,
+    corner_angle: float = DEFAULT_CORNER_ANGLE,
+) -> Nonconvex2DParams:
+    """The chapter-4 parameters from the keys alone, with the rules that need no map.
+
+    The defaults and rules of :data:`KEYS`: rs, α > ra (Lemma 4.3), 0 < γ < α − ra
+    (4.13), 0 < γs < γ (or β ∈ (ra, ra + γ), Algorithm 4), κs, κr > 0, direction ±1
+    (Remark 4.5), ``band_exit``, ``dwell_time`` and ``max_jumps``.  ε and δ depend on
+    the world through ``target_distance`` d₀ = d(0, O^M_W) (:func:`params_for_start`
+    gives it): ε ∈ (0, ε_h] with ε_h of (4.23), default ε_h/2, and δ ∈ (0, d₀ − ra),
+    default (d₀ − ra)/2.  Without d₀ (a robot without a map, the ROS node) both must be
+    given, and only what holds in every world is checked: ε < ra (ε_h < ra whatever
+    d₀ > ra, Lemma 4.5) and δ > 0.  ``require_assumption_4_2`` is a rule of the map
+    (:func:`params_for_start`) and is not read here.  ``reshaped`` and ``corner_angle``
+    are stored as given.  Raises :class:`ParameterError` naming the key.
+    """
+    rs, alpha = _margin_and_alpha(radius, safety_margin, overrides)
+    ra = radius + rs
     hi = alpha - ra
     gamma = finite_positive("gamma", overrides["gamma"]) if "gamma" in overrides else 0.5 * hi
     if not gamma < hi:
@@ -456,27 +513,10 @@ def params_for_start(
         raise ParameterError("gamma_s", f"γs = {gamma_s:.6g} must lie in (0, γ = {gamma:.6g})")
     kappa_s = finite_positive("kappa_s", overrides["kappa_s"]) if "kappa_s" in overrides else 0.5
     kappa_r = finite_positive("kappa_r", overrides["kappa_r"]) if "kappa_r" in overrides else 2.0
-    eps_h = epsilon_h(d0, ra)
-    if "epsilon" in overrides:
-        epsilon = finite_positive("epsilon", overrides["epsilon"])
-        if not epsilon <= eps_h:
-            raise ParameterError(
-                "epsilon",
-                f"ε = {epsilon:.6g} must lie in (0, ε_h] with ε_h = √(d(0, O^M)² − ra²) − "
-                f"(d(0, O^M) − ra) = {eps_h:.6g} (Lemma 4.5, (4.23))",
-            )
+    if target_distance is None:
+        epsilon, delta = _epsilon_delta_without_map(overrides, ra)
     else:
-        epsilon = 0.5 * eps_h
-    delta_hi = d0 - ra
-    if "delta" in overrides:
-        delta = finite_positive("delta", overrides["delta"])
-        if not delta < delta_hi:
-            raise ParameterError(
-                "delta",
-                f"δ = {delta:.6g} must lie in (0, d(0, O^M) − ra) = (0, {delta_hi:.6g}) (4.21)",
-            )
-    else:
-        delta = 0.5 * delta_hi
+        epsilon, delta = _epsilon_delta(overrides, ra, target_distance)
     direction = overrides.get("direction", 1)
     if isinstance(direction, bool) or direction not in (1, -1):
         raise ParameterError(
@@ -490,7 +530,6 @@ def params_for_start(
             f"Algorithm 4), got {band_exit!r}",
         )
     dwell, max_jumps = jump_settings(overrides)
-    check_start(world, reshaped, ra, (float(start[0]), float(start[1])))
     return Nonconvex2DParams(
         r=radius,
         rs=rs,
@@ -506,8 +545,55 @@ def params_for_start(
         max_jumps=max_jumps,
         band_exit=str(band_exit),
         reshaped=reshaped,
-        corner_angle=smallest_corner_angle(world),
+        corner_angle=corner_angle,
     )
+
+
+def _epsilon_delta(
+    overrides: Mapping[str, Any], ra: float, target_distance: float
+) -> tuple[float, float]:
+    """(ε, δ) for a world whose target is d₀ = ``target_distance`` from O^M_W: ε ∈ (0, ε_h]
+    (Lemma 4.5, (4.23)), default ε_h/2; δ ∈ (0, d₀ − ra) (4.21), default (d₀ − ra)/2."""
+    eps_h = epsilon_h(target_distance, ra)
+    if "epsilon" in overrides:
+        epsilon = finite_positive("epsilon", overrides["epsilon"])
+        if not epsilon <= eps_h:
+            raise ParameterError(
+                "epsilon",
+                f"ε = {epsilon:.6g} must lie in (0, ε_h] with ε_h = √(d(0, O^M)² − ra²) − "
+                f"(d(0, O^M) − ra) = {eps_h:.6g} (Lemma 4.5, (4.23))",
+            )
+    else:
+        epsilon = 0.5 * eps_h
+    delta_hi = target_distance - ra
+    if "delta" in overrides:
+        delta = finite_positive("delta", overrides["delta"])
+        if not delta < delta_hi:
+            raise ParameterError(
+                "delta",
+                f"δ = {delta:.6g} must lie in (0, d(0, O^M) − ra) = (0, {delta_hi:.6g}) (4.21)",
+            )
+    else:
+        delta = 0.5 * delta_hi
+    return epsilon, delta
+
+
+def _epsilon_delta_without_map(overrides: Mapping[str, Any], ra: float) -> tuple[float, float]:
+    """(ε, δ) given without a map: both required; ε < ra, the bound ε ≤ ε_h < ra of
+    Lemma 4.5 takes in every world; δ > 0."""
+    for key, default in (("epsilon", "ε_h/2 (4.23)"), ("delta", "(d(0, O^M) − ra)/2 (4.21)")):
+        if key not in overrides:
+            raise ParameterError(
+                key, f"is required without a map: its default {default} needs d(0, O^M)"
+            )
+    epsilon = finite_positive("epsilon", overrides["epsilon"])
+    if not epsilon < ra:
+        raise ParameterError(
+            "epsilon",
+            f"ε = {epsilon:.6g} must be below ra = r + rs = {ra:.6g}: Lemma 4.5 bounds it by "
+            "ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra) < ra (4.23)",
+        )
+    return epsilon, finite_positive("delta", overrides["delta"])
 
 
 def smallest_corner_angle(world: World) -> float:
@@ -545,8 +631,6 @@ def check_admissible(
     sensor-based controller keeps the projection unique by the virtual ring of §4.6.2
     (Fig. 4.19 runs in such a world); the map-based one needs it (Lemma 4.1).
     """
-    from hybridnav.geometry.admissibility import admissibility
-
     report = admissibility(world, reshaped.alpha, ra, reshaped=reshaped)
     reasons = [
         r
@@ -732,8 +816,6 @@ def check_report(
     p = per_start[0]
     assert p.reshaped is not None
     d0 = _target_distance(p.reshaped)
-    from hybridnav.geometry.admissibility import admissibility, largest_admissible_alpha
-
     adm = admissibility(world, p.alpha, p.ra, reshaped=p.reshaped)
     scan = largest_admissible_alpha(world, p.ra)
     alpha_bar: Any = scan.alpha if scan.alpha is not None else "none"
@@ -917,3 +999,35 @@ KEYS = check_unique(
 
 CONTROLLER_KEYS = key_names(KEYS)
 """Their names."""
+
+
+def map_perception(world: World, params: Nonconvex2DParams) -> Any:
+    """From a map, chapter 4 reads the reshaped map M(O_W, α) (4.4), not the world."""
+    from hybridnav.perception.reshaped2d import ReshapedMapPerception
+
+    if params.reshaped is None:
+        raise ValueError("the chapter-4 parameters were made without a map: no M(O_W, α)")
+    return ReshapedMapPerception(params.reshaped)
+
+
+FAMILY = ControllerFamily(
+    name="hybrid_nonconvex_2d",
+    dimension=2,
+    params_for_start=params_for_start,
+    check_report=check_report,
+    make_controller=HybridNonconvex2D,
+    solver_config=solver_config,
+    sampled_data_check=sampled_data_check,
+    sensing_defaults=sensing_defaults,
+    noise_check=noise_check,
+    scan_perception=scan_perception,
+    sensing_check=sensing_check,
+    map_perception=map_perception,
+    lidar_check=corner_step_check,
+    keys=KEYS,
+    unicycle=True,
+    summary="chapter 4: non-convex obstacles in the plane, reshaped (Algorithms 3–4)",
+    figures="hybridnav.viz.nonconvex:write_run_figures_nonconvex",
+    compiled_law="hybridnav.control._nonconvex2d_law:compiled_law",
+)
+"""``controller.type: hybrid_nonconvex_2d`` (entry point ``hybridnav.controllers``)."""

@@ -118,7 +118,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hybridnav.control.base import HybridController
 from hybridnav.control.common import band_keeping_vector
+from hybridnav.control.keys import Key, check_unique
 from hybridnav.errors import ParameterError
 from hybridnav.perception.base import Observation, Perception2D
 
@@ -496,18 +498,6 @@ def unicycle_check(
         )
 
 
-def _is_nonconvex(controller: Any) -> bool:
-    from hybridnav.control.nonconvex2d import HybridNonconvex2D
-
-    return isinstance(controller, HybridNonconvex2D)
-
-
-def _is_convex(controller: Any) -> bool:
-    from hybridnav.control.convex2d import HybridConvex2D
-
-    return isinstance(controller, HybridConvex2D)
-
-
 class UnicycleController:
     """A 2D hybrid controller (chapter 3 or 4, map or scan perception) driving a unicycle.
 
@@ -516,37 +506,32 @@ class UnicycleController:
     if ξ ∈ J (the 2D controller's sets and jump map), then u_mod (see
     the module docstring) and (ν, ω) by (4.47)–(4.48).  The hybrid-system pieces
     (:meth:`u_mod`, :meth:`command`, and the 2D controller's sets) are exposed for the
-    closed-loop simulation.
+    closed-loop simulation.  What the controller asks of the mapping — v_d in the band,
+    the progress gate, the decisive turn — is its
+    :meth:`~hybridnav.control.base.HybridController.unicycle_tracking`.
     """
 
-    def __init__(self, controller: Any, params: UnicycleParams) -> None:
-        if _is_nonconvex(controller):
-            self.chapter = 4
-        elif _is_convex(controller):
-            self.chapter = 3
-        else:
+    def __init__(self, controller: HybridController[Any, Any], params: UnicycleParams) -> None:
+        tracking = (
+            controller.unicycle_tracking() if isinstance(controller, HybridController) else None
+        )
+        if tracking is None or controller.dimension != 2:
             raise TypeError(
-                "UnicycleController drives the 2D hybrid controllers of chapters 3 and 4 "
-                f"(HybridConvex2D, HybridNonconvex2D), not {type(controller).__name__}"
+                "UnicycleController drives a planar hybrid controller whose "
+                "unicycle_tracking() says how (chapters 3 and 4), not "
+                f"{type(controller).__name__}"
             )
         if not isinstance(params, UnicycleParams):
             raise TypeError(f"params must be UnicycleParams, got {type(params).__name__}")
         self.controller = controller
         self.params = params
-        p = controller.params
-        self._ra = float(p.ra)
-        if self.chapter == 4:
-            self._gamma = float(p.gamma)
-            self._kappa_r = float(p.kappa_r)
-            self._epsilon = float(p.epsilon)
+        self.tracking = tracking
+        self._ra = float(controller.params.ra)
 
     def initial_state(self, pose: ArrayLike) -> Any:
         """The controller's initial discrete state at x(0) = pose[:2] (chapter 4: h = x(0),
         m = 0, Theorem 4.1; chapter 3: m = 0)."""
-        x = _position(pose)
-        if self.chapter == 4:
-            return self.controller.initial_state(x)
-        return self.controller.initial_state()
+        return self.controller.initial_state(_position(pose))
 
     def mode(self, q: Any) -> int:
         """The mode indicator m of a discrete state."""
@@ -555,9 +540,10 @@ class UnicycleController:
     def u_mod(self, x: NDArray[np.float64], q: Any, obs: Observation) -> tuple[float, float]:
         """The planar velocity the unicycle tracks (module docstring): chapter 4 (4.10a)
         with v replaced by v_d (4.44); chapter 3 the controller's u (3.4a)."""
-        if self.chapter == 4 and q.m != 0:
-            v1, v2 = band_keeping_field(x, obs, q.m, self._gamma, self._ra)
-            k = self._kappa_r
+        t = self.tracking
+        if t.band_speed is not None and self.controller.mode(q) != 0:
+            v1, v2 = band_keeping_field(x, obs, self.controller.mode(q), t.band_gamma, self._ra)
+            k = t.band_speed
             return (k * v1, k * v2)
         u = self.controller.flow(x, q, obs)
         return (float(u[0]), float(u[1]))
@@ -568,17 +554,19 @@ class UnicycleController:
         gate (module docstring)."""
         x = pose[:2]
         theta = float(pose[2])
-        ch4 = self.chapter == 4
-        nu, omega = velocity_mapping(theta, self.u_mod(x, q, obs), self.params, ch4)
+        t = self.tracking
+        nu, omega = velocity_mapping(theta, self.u_mod(x, q, obs), self.params, t.decisive_turn)
         horizon = self.params.approach_horizon
         if obs.k >= 0:
             terms = _gate_terms(x, obs)
             if terms is not None:
                 nu = approach_gate(nu, omega, theta, terms[0], obs.d - self._ra, horizon)
-        if ch4 and q.m == 0:
-            nu = progress_gate(
-                nu, omega, theta, x, math.hypot(*q.hit_point), self._epsilon, horizon
-            )
+        if t.progress_epsilon is not None and self.controller.mode(q) == 0:
+            h = self.controller.hit_point(q)
+            if h is not None:
+                nu = progress_gate(
+                    nu, omega, theta, x, math.hypot(*h), t.progress_epsilon, horizon
+                )
         return (nu, omega)
 
     def step(
@@ -621,3 +609,55 @@ def _position(pose: ArrayLike) -> NDArray[np.float64]:
     if p.ndim != 1 or p.shape[0] not in (2, 3):
         raise ValueError(f"pose must be (x1, x2, θ) (or (x1, x2)), got shape {p.shape}")
     return p[:2].copy()
+
+
+# -- the velocity mapping's keys, declared once (hybridnav.control.keys) ----------------------
+
+KEYS = check_unique(
+    "unicycle",
+    (
+        Key(
+            "kappa_nu",
+            "κν (4.47)",
+            "positive",
+            default=f"{UnicycleParams.kappa_nu:g}",
+            rule="> 0; ν stays within [0, νmax] (clamped)",
+            meaning="the gain of the linear velocity ν",
+        ),
+        Key(
+            "kappa_omega",
+            "κω (4.48)",
+            "positive",
+            default=f"{UnicycleParams.kappa_omega:g}",
+            rule="> 0; ω stays within [−ωmax, ωmax] (clamped)",
+            meaning="the gain of the turn rate ω",
+        ),
+        Key(
+            "n",
+            "n (4.47)",
+            "count",
+            default=f"{UnicycleParams.n}",
+            rule="an integer ≥ 1",
+            meaning="the exponent of cos^2n((θ − θd)/2): how fast ν falls with the heading "
+            "error",
+        ),
+        Key(
+            "max_speed",
+            "νmax (4.47)",
+            "positive",
+            default=f"{TURTLEBOT3_BURGER_MAX_SPEED:g} (Turtlebot3 Burger)",
+            rule="> 0",
+            meaning="the largest linear velocity ν, in m/s",
+        ),
+        Key(
+            "max_turn_rate",
+            "ωmax (4.48)",
+            "positive",
+            default=f"{TURTLEBOT3_BURGER_MAX_TURN_RATE:g} (Turtlebot3 Burger)",
+            rule="> 0",
+            meaning="the largest turn rate |ω|, in rad/s",
+        ),
+    ),
+)
+"""The keys of the velocity mapping (4.47)–(4.48), :class:`UnicycleParams`' fields but
+``approach_horizon`` (the ROS node's parameters of the same names come from them)."""

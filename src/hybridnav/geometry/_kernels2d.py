@@ -35,7 +35,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, types
+from numba import njit
+
+from hybridnav.compile_notice import install as install_compile_notice
+
+install_compile_notice()
 
 KIND_DISK = 0
 KIND_ELLIPSE = 1
@@ -52,15 +56,6 @@ _MAX_ROOT_ITER = 100
 _ROOT_RTOL = 1e-14
 """Relative precision of the ellipse root t (G's rounding noise is a few ulps)."""
 
-# Explicit signatures: compiled (or loaded from the on-disk cache) once at import, and
-# Python ints passed as coordinates are cast instead of triggering a new compilation.
-_RO1 = types.Array(types.float64, 1, "C", readonly=True)
-_F = types.float64
-_I = types.int64
-_B = types.boolean
-_F2D = types.Array(types.float64, 2, "C")
-_F1D = types.Array(types.float64, 1, "C")
-_I1D = types.Array(types.int64, 1, "C")
 
 
 # ----------------------------------------------------------------------------------
@@ -589,31 +584,31 @@ def _ws_segment_distance(
 # ----------------------------------------------------------------------------------
 
 
-@njit(_F(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def shape_distance_point(rec: np.ndarray, px: float, py: float) -> float:
     """d(p, O) for one packed obstacle record."""
     return _rec_distance(rec, 0, px, py)
 
 
-@njit(types.Tuple((_F, _F, _F, _I))(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def shape_closest(rec: np.ndarray, px: float, py: float) -> tuple[float, float, float, int]:
     """(d(p, O), Π(p, O), count) for one packed obstacle record."""
     return _rec_closest(rec, 0, px, py)
 
 
-@njit(_F(_RO1, _F, _F, _F, _F), cache=True)
+@njit(cache=True)
 def shape_segment_distance(rec: np.ndarray, ax: float, ay: float, bx: float, by: float) -> float:
     """d(Ls(a, b), O) for one packed obstacle record."""
     return _rec_segment_distance(rec, 0, ax, ay, bx, by, -1.0, -1.0)
 
 
-@njit(_B(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def shape_contains(rec: np.ndarray, px: float, py: float) -> bool:
     """p ∈ O for one packed obstacle record."""
     return _rec_contains(rec, 0, px, py)
 
 
-@njit(types.Tuple((_F, _F, _F, _I))(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def ellipse_boundary_closest(
     rec: np.ndarray, px: float, py: float
 ) -> tuple[float, float, float, int]:
@@ -621,7 +616,7 @@ def ellipse_boundary_closest(
     return _ellipse_boundary_foot(rec, 0, px, py)
 
 
-@njit(types.Tuple((_F, _F, _F, _I))(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def polygon_boundary_closest(
     rec: np.ndarray, px: float, py: float
 ) -> tuple[float, float, float, int]:
@@ -629,19 +624,19 @@ def polygon_boundary_closest(
     return _poly_boundary_closest(rec, 0, px, py)
 
 
-@njit(_F(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def workspace_distance_point(rec: np.ndarray, px: float, py: float) -> float:
     """d(p, O_0) for the workspace polygon record W."""
     return _ws_distance(rec, 0, px, py)
 
 
-@njit(types.Tuple((_F, _F, _F, _I))(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def workspace_closest(rec: np.ndarray, px: float, py: float) -> tuple[float, float, float, int]:
     """(d(p, O_0), Π(p, O_0), count) for the workspace polygon record W."""
     return _ws_closest(rec, 0, px, py)
 
 
-@njit(_F(_RO1, _F, _F, _F, _F), cache=True)
+@njit(cache=True)
 def workspace_segment_distance(
     rec: np.ndarray, ax: float, ay: float, bx: float, by: float
 ) -> float:
@@ -706,7 +701,7 @@ def _observe(data: np.ndarray, px: float, py: float) -> tuple[int, float, float,
     return k, d, cx, cy, cnt, sd
 
 
-@njit(types.Tuple((_I, _F, _F, _F, _I, _F))(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def scene_observe(
     data: np.ndarray, px: float, py: float
 ) -> tuple[int, float, float, float, int, float]:
@@ -714,7 +709,7 @@ def scene_observe(
     return _observe(data, px, py)
 
 
-@njit(_F(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def scene_clearance(data: np.ndarray, px: float, py: float) -> float:
     """min(d(p, O_W) over the obstacles, d(p, O_0))."""
     best = np.inf
@@ -728,7 +723,7 @@ def scene_clearance(data: np.ndarray, px: float, py: float) -> float:
     return best
 
 
-@njit(_F(_RO1, _F, _F), cache=True)
+@njit(cache=True)
 def scene_workspace_distance(data: np.ndarray, px: float, py: float) -> float:
     """d(p, O_0); inf when the scene has no workspace."""
     wo = int(data[1])
@@ -737,7 +732,7 @@ def scene_workspace_distance(data: np.ndarray, px: float, py: float) -> float:
     return _ws_distance(data, wo, px, py)
 
 
-@njit(types.void(_RO1, _F, _F, _F1D), cache=True)
+@njit(cache=True)
 def scene_distances(data: np.ndarray, px: float, py: float, out: np.ndarray) -> None:
     """out[i] = d(p, O_i) for every obstacle."""
     n = int(data[0])
@@ -745,14 +740,14 @@ def scene_distances(data: np.ndarray, px: float, py: float, out: np.ndarray) -> 
         out[i] = _rec_distance(data, int(data[2 + i]), px, py)
 
 
-@njit(types.Tuple((_F, _F, _I))(_RO1, _I, _F, _F), cache=True)
+@njit(cache=True)
 def scene_closest(data: np.ndarray, i: int, px: float, py: float) -> tuple[float, float, int]:
     """(Π(p, O_i), count) for obstacle i."""
     _, cx, cy, cnt = _rec_closest(data, int(data[2 + i]), px, py)
     return cx, cy, cnt
 
 
-@njit(_F(_RO1, _I, _F, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_segment_distance(
     data: np.ndarray, i: int, ax: float, ay: float, bx: float, by: float
 ) -> float:
@@ -760,10 +755,7 @@ def scene_segment_distance(
     return _rec_segment_distance(data, int(data[2 + i]), ax, ay, bx, by, -1.0, -1.0)
 
 
-@njit(
-    types.void(_RO1, _F2D, _I1D, _F1D, _F1D, _F1D, _I1D, _F1D),
-    cache=True,
-)
+@njit(cache=True)
 def scene_observe_many(
     data: np.ndarray,
     pts: np.ndarray,

@@ -43,7 +43,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, types
+from numba import njit
+
+from hybridnav.compile_notice import install as install_compile_notice
+
+install_compile_notice()
 
 KIND_SPHERE = 0
 KIND_ELLIPSOID = 1
@@ -69,14 +73,6 @@ _ROOT_RTOL = 1e-14
 _MAX_LINE_ITER = 200
 _GJK_MAX_ITER = 2000
 
-_RO1 = types.Array(types.float64, 1, "C", readonly=True)
-_RO2 = types.Array(types.float64, 2, "C", readonly=True)
-_F = types.float64
-_I = types.int64
-_B = types.boolean
-_F2D = types.Array(types.float64, 2, "C")
-_F1D = types.Array(types.float64, 1, "C")
-_I1D = types.Array(types.int64, 1, "C")
 
 
 # ----------------------------------------------------------------------------------
@@ -1500,7 +1496,7 @@ def gjk_distance(
     return _gjk(rec_a, 0, rec_b, 0, rtol)
 
 
-@njit(types.Tuple((_F, _F, _F, _F, _I))(_RO1, _F, _F, _F), cache=True)
+@njit(cache=True)
 def workspace_closest(
     rec: np.ndarray, px: float, py: float, pz: float
 ) -> tuple[float, float, float, float, int]:
@@ -1579,7 +1575,7 @@ def _observe(
     return k, d, cx, cy, cz, 1, sd
 
 
-@njit(types.Tuple((_I, _F, _F, _F, _F, _I, _F))(_RO1, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_observe(
     data: np.ndarray, px: float, py: float, pz: float
 ) -> tuple[int, float, float, float, float, int, float]:
@@ -1587,7 +1583,7 @@ def scene_observe(
     return _observe(data, px, py, pz)
 
 
-@njit(_F(_RO1, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_clearance(data: np.ndarray, px: float, py: float, pz: float) -> float:
     """min(d(p, O_W) over the obstacles, d(p, O_0))."""
     best = np.inf
@@ -1601,7 +1597,7 @@ def scene_clearance(data: np.ndarray, px: float, py: float, pz: float) -> float:
     return best
 
 
-@njit(_F(_RO1, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_workspace_distance(data: np.ndarray, px: float, py: float, pz: float) -> float:
     """d(p, O_0); inf when the scene has no workspace."""
     wo = int(data[1])
@@ -1610,7 +1606,7 @@ def scene_workspace_distance(data: np.ndarray, px: float, py: float, pz: float) 
     return _ws_distance(data, wo, px, py, pz)
 
 
-@njit(types.void(_RO1, _F, _F, _F, _F1D), cache=True)
+@njit(cache=True)
 def scene_distances(data: np.ndarray, px: float, py: float, pz: float, out: np.ndarray) -> None:
     """out[i] = d(p, O_i) for every obstacle."""
     n = int(data[0])
@@ -1618,7 +1614,7 @@ def scene_distances(data: np.ndarray, px: float, py: float, pz: float, out: np.n
         out[i] = _rec_distance(data, int(data[2 + i]), px, py, pz)
 
 
-@njit(types.Tuple((_F, _F, _F, _I))(_RO1, _I, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_closest(
     data: np.ndarray, i: int, px: float, py: float, pz: float
 ) -> tuple[float, float, float, int]:
@@ -1627,7 +1623,7 @@ def scene_closest(
     return cx, cy, cz, 1
 
 
-@njit(_F(_RO1, _I, _F, _F, _F, _F, _F, _F), cache=True)
+@njit(cache=True)
 def scene_segment_distance(
     data: np.ndarray, i: int, ax: float, ay: float, az: float, bx: float, by: float, bz: float
 ) -> float:
@@ -1635,10 +1631,7 @@ def scene_segment_distance(
     return _rec_segment_distance(data, int(data[2 + i]), ax, ay, az, bx, by, bz, -1.0, -1.0)
 
 
-@njit(
-    types.void(_RO1, _F2D, _I1D, _F1D, _F1D, _F1D, _F1D, _I1D, _F1D),
-    cache=True,
-)
+@njit(cache=True)
 def scene_observe_many(
     data: np.ndarray,
     pts: np.ndarray,
@@ -1757,13 +1750,7 @@ def _ray_cast(
     return bad
 
 
-@njit(
-    [
-        _I(_RO1, _F, _F, _F, _RO2, _F, _F1D),
-        _I(_RO1, _F, _F, _F, _F2D, _F, _F1D),
-    ],
-    cache=True,
-)
+@njit(cache=True)
 def scene_ray_cast(
     data: np.ndarray,
     px: float,
@@ -1808,10 +1795,7 @@ def _wrap_pi(a: float) -> float:
     return a
 
 
-@njit(
-    _I(_RO1, _F, _F, _F, _RO2, _F, _F, _I, _RO1, _F, _F1D),
-    cache=True,
-)
+@njit(cache=True)
 def scene_ray_cast_grid(
     data: np.ndarray,
     px: float,

@@ -53,8 +53,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
+from hybridnav.compile_notice import install as install_compile_notice
 from hybridnav.geometry._kernels2d import (
     CONTAIN_RTOL,
     KIND_DISK,
@@ -62,6 +63,8 @@ from hybridnav.geometry._kernels2d import (
     _rec_contains,
     _ws_distance,
 )
+
+install_compile_notice()
 
 TWO_PI = 2.0 * math.pi
 GRAZE_RTOL = 1e-12
@@ -89,11 +92,6 @@ _ATAN_C = (
     -0.004054697920323424,
 )
 
-_RO1 = types.Array(types.float64, 1, "C", readonly=True)
-_F = types.float64
-_F1D = types.Array(types.float64, 1, "C")
-_F2D = types.Array(types.float64, 2, "C")
-_RO2 = types.Array(types.float64, 2, "C", readonly=True)
 
 
 # ----------------------------------------------------------------------------------
@@ -832,7 +830,7 @@ def _cast(
 # ----------------------------------------------------------------------------------
 
 
-@njit(types.void(_RO1, _F, _F, _F, _F, _F, _F1D), cache=True)
+@njit(cache=True)
 def scene_ray_cast(
     data: np.ndarray,
     px: float,
@@ -847,7 +845,7 @@ def scene_ray_cast(
     _cast(data, px, py, angle_min, angle_increment, max_range, out, False)
 
 
-@njit(types.void(_RO1, _F, _F, _F, _F, _F, _F1D), cache=True)
+@njit(cache=True)
 def scene_ray_cast_direct(
     data: np.ndarray,
     px: float,
@@ -861,7 +859,7 @@ def scene_ray_cast_direct(
     _cast(data, px, py, angle_min, angle_increment, max_range, out, True)
 
 
-@njit(types.void(_RO1, _RO2, _RO1, _F, _F, _F2D), cache=True)
+@njit(cache=True)
 def scene_ray_cast_many(
     data: np.ndarray,
     origins: np.ndarray,
@@ -885,7 +883,7 @@ def scene_ray_cast_many(
         )
 
 
-@njit(types.void(_F1D, _RO1, _F, _RO1, _F, _F, _F), cache=True)
+@njit(cache=True)
 def perturb_scan(
     ranges: np.ndarray,
     normal: np.ndarray,

@@ -17,34 +17,32 @@ up to ~2.5e-4·α (more for very sharp corners).  Flat faces are exact; the arcs
 α the closing creates are chords of the true arcs (sagitta ≈ 7.5e-5·α).  Measured
 against the exact closing (tests/geometry/test_reshaping.py), d(x, O^M) is within
 ~3e-4·α everywhere in V_0 near O^M.
-The admissibility checks of Lemma 4.3 and Assumption 4.2 are in
-:mod:`hybridnav.geometry.admissibility`.
+Everything here takes the shapes — the obstacles O_1..O_b and the optional bounded
+workspace W — not a :class:`~hybridnav.world.World` (geometry imports nothing above it):
+a caller holding a world passes ``world.obstacles, world.workspace``.  The admissibility
+of α (Assumptions 4.1–4.2, Lemma 4.3, the bounds ε_h and δ) is a rule of the chapter-4
+controller and lives next to it, in :mod:`hybridnav.control.admissibility`.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
 from hybridnav.geometry.scene2d import Scene2D
-from hybridnav.geometry.shapes2d import Box, Disk, Ellipse, Polygon, Workspace
-
-if TYPE_CHECKING:
-    from hybridnav.geometry.admissibility import Admissibility, AlphaScan
-    from hybridnav.world import World
+from hybridnav.geometry.shapes2d import Box, Disk, Ellipse, Polygon, Shape2D, Workspace
 
 __all__ = [
     "DEFAULT_QUAD_SEGS",
     "ReshapedWorld",
-    "admissibility",
     "eroded_free_space",
-    "largest_admissible_alpha",
     "obstacle_union",
     "reshape",
     "reshape_with",
@@ -84,38 +82,59 @@ def _obstacle_geometry(o: Any, quad_segs: int) -> BaseGeometry:
     raise ValueError(f"obstacle reshaping needs 2D shapes, got {type(o).__name__}")
 
 
-def obstacle_union(world: World, quad_segs: int = DEFAULT_QUAD_SEGS) -> BaseGeometry:
+def obstacle_union(
+    obstacles: Sequence[Shape2D], quad_segs: int = DEFAULT_QUAD_SEGS
+) -> BaseGeometry:
     """O_W = ∪ O_i (i ≥ 1) as one shapely geometry, disks and ellipses circumscribed."""
-    return shapely.union_all([_obstacle_geometry(o, quad_segs) for o in world.obstacles])
+    return shapely.union_all([_obstacle_geometry(o, quad_segs) for o in obstacles])
 
 
-def _frame(world: World, margin: float) -> shapely.Polygon:
+def _bounds(
+    obstacles: Sequence[Shape2D], workspace: Workspace | None, margin: float = 0.0
+) -> tuple[float, float, float, float]:
+    """(xmin, ymin, xmax, ymax): the box of W when it is bounded, else the box holding
+    every obstacle and the target (the origin), grown by ``margin``."""
+    if workspace is not None:
+        x0, y0, x1, y1 = workspace.bounds
+    else:
+        bs = [tuple(o.bounds) for o in obstacles] + [(0.0, 0.0, 0.0, 0.0)]
+        x0, y0 = min(b[0] for b in bs), min(b[1] for b in bs)
+        x1, y1 = max(b[2] for b in bs), max(b[3] for b in bs)
+    return x0 - margin, y0 - margin, x1 + margin, y1 + margin
+
+
+def _frame(obstacles: Sequence[Shape2D], margin: float) -> shapely.Polygon:
     """A box holding every obstacle and the target with ``margin`` to spare."""
-    xmin, ymin, xmax, ymax = world.bounds(margin)
+    xmin, ymin, xmax, ymax = _bounds(obstacles, None, margin)
     return shapely.box(xmin, ymin, xmax, ymax)
 
 
 def eroded_free_space(
-    world: World, r: float, quad_segs: int = DEFAULT_QUAD_SEGS, union: BaseGeometry | None = None
+    obstacles: Sequence[Shape2D],
+    workspace: Workspace | None,
+    r: float,
+    quad_segs: int = DEFAULT_QUAD_SEGS,
+    union: BaseGeometry | None = None,
 ) -> BaseGeometry:
     """W_r (4.2): the free space eroded by r, {x ∈ W : d(x, O_W ∪ O_0) ≥ r}, as shapely
     (``buffer(−r, quad_segs)``: its polygonised arcs are chords, up to ≈ 7.5e-5·r inside
-    the exact arcs).  For an unbounded world the set is unbounded; it is returned clipped
-    to a box that holds every obstacle and the target with a margin of 2r + 1 + 10 % of
-    the world's size, so that its outer component stays connected and a disk of radius r
-    fits between the obstacles and the box (components and distances from the target are
+    the exact arcs), W the bounded ``workspace`` or the plane (None).  For an unbounded
+    world the set is unbounded; it is returned clipped to a box that holds every
+    obstacle and the target with a margin of 2r + 1 + 10 % of the world's size, so that
+    its outer component stays connected and a disk of radius r fits between the
+    obstacles and the box (components and distances from the target are
     those of the unclipped set).
     """
     rr = float(r)
     if not (math.isfinite(rr) and rr >= 0.0):
         raise ValueError(f"erosion radius must be finite and >= 0, got {r!r}")
-    u = obstacle_union(world, quad_segs) if union is None else union
-    if world.workspace is not None:
-        free = world.workspace.to_shapely().difference(u)
+    u = obstacle_union(obstacles, quad_segs) if union is None else union
+    if workspace is not None:
+        free = workspace.to_shapely().difference(u)
         return free if rr == 0.0 else free.buffer(-rr, quad_segs=quad_segs)
-    xmin, ymin, xmax, ymax = world.bounds(0.0)
+    xmin, ymin, xmax, ymax = _bounds(obstacles, None)
     margin = 2.0 * rr + 1.0 + 0.1 * max(xmax - xmin, ymax - ymin)
-    frame = _frame(world, margin)
+    frame = _frame(obstacles, margin)
     return frame.difference(u if rr == 0.0 else u.buffer(rr, quad_segs=quad_segs))
 
 
@@ -167,11 +186,11 @@ class ReshapedWorld:
     ``free`` is V_0, the modified free space (shapely, for plots and checks; an empty
     Polygon for an unbounded world, where V_0 is the complement of ``closed``);
     ``closed`` is O^M (for a bounded world, its part inside W); ``members[i]`` lists the
-    original obstacles (0-based indices into ``world.obstacles``) inside modified
+    original obstacles (0-based indices into the ``obstacles`` reshaped) inside modified
     obstacle i, and ``workspace_members`` those fused with the wall (part of O^M_0).
 
     When V_0 has several components (W_α not path-connected: Lemma 4.3 fails and
-    :func:`~hybridnav.geometry.admissibility.admissibility` refuses such α) only the one
+    :func:`~hybridnav.control.admissibility.admissibility` refuses such α) only the one
     holding the target (else the largest) is kept as V_0, the others are counted in
     ``free_components`` and are part of ``closed`` and of the packed obstacles, so the
     scene, ``free`` and ``closed`` always describe the same sets.  ``w_alpha`` is W_α
@@ -207,12 +226,6 @@ class ReshapedWorld:
         """d(0, O^M_W), the distance the bounds ε_h (4.23) and δ depend on."""
         return self.distance(0.0, 0.0)
 
-    def to_world(self) -> World:
-        """The modified obstacles and workspace as a :class:`~hybridnav.world.World`."""
-        from hybridnav.world import World
-
-        return World(self.obstacles, self.workspace)
-
 
 def _members(
     rings: list[shapely.Polygon], originals: list[BaseGeometry], scale: float
@@ -242,53 +255,79 @@ def _members(
     return [tuple(m) for m in members], wall
 
 
-def reshape(world: World, alpha: float, quad_segs: int = DEFAULT_QUAD_SEGS) -> ReshapedWorld:
-    """M(O_W, α) (4.4) of a 2D world, O_0 included when the workspace is bounded.
+def _checked_shapes(
+    obstacles: Sequence[Shape2D], workspace: Workspace | None
+) -> tuple[Shape2D, ...]:
+    """The obstacles as a tuple, refused unless every one (and the workspace) is 2D."""
+    obs = tuple(obstacles)
+    for i, o in enumerate(obs):
+        if not isinstance(o, Polygon | Box | Disk | Ellipse):
+            raise ValueError(
+                f"obstacle reshaping (chapter 4) is for 2D shapes: obstacle {i} is a "
+                f"{type(o).__name__}"
+            )
+    if workspace is not None and not isinstance(workspace, Workspace):
+        raise ValueError(
+            f"obstacle reshaping (chapter 4) is for 2D shapes: the workspace is a "
+            f"{type(workspace).__name__}, not a Workspace"
+        )
+    return obs
 
-    Raises ValueError for α ≤ 0, a 3D world, ``quad_segs`` < 1, or when W_α is empty
+
+def reshape(
+    obstacles: Sequence[Shape2D],
+    workspace: Workspace | None,
+    alpha: float,
+    quad_segs: int = DEFAULT_QUAD_SEGS,
+) -> ReshapedWorld:
+    """M(O_W, α) (4.4) of the 2D obstacles O_1..O_b, and of O_0 when ``workspace`` (W)
+    is bounded (None: the plane).  For a world: ``reshape(world.obstacles,
+    world.workspace, alpha)``.
+
+    Raises ValueError for α ≤ 0, a 3D shape, ``quad_segs`` < 1, or when W_α is empty
     (nothing is left of the free space after eroding it by α).
     """
-    if world.dimension != 2:
-        raise ValueError("obstacle reshaping (chapter 4) is for 2D worlds")
+    obs = _checked_shapes(obstacles, workspace)
     a = float(alpha)
     if not (math.isfinite(a) and a > 0.0):
         raise ValueError(f"alpha must be finite and > 0, got {alpha!r}")
     if int(quad_segs) != quad_segs or quad_segs < 1:
         raise ValueError(f"quad_segs must be an integer >= 1, got {quad_segs!r}")
-    return reshape_with(world, a, int(quad_segs))
+    return reshape_with(obs, workspace, a, int(quad_segs))
 
 
 def reshape_with(
-    world: World,
+    obstacles: Sequence[Shape2D],
+    workspace: Workspace | None,
     alpha: float,
     quad_segs: int,
     union: BaseGeometry | None = None,
     w_alpha: BaseGeometry | None = None,
 ) -> ReshapedWorld:
     """:func:`reshape` reusing an already computed :func:`obstacle_union` and W_α
-    (:func:`eroded_free_space` by α) of the same world and ``quad_segs``; no validation."""
+    (:func:`eroded_free_space` by α) of the same shapes and ``quad_segs``; no validation."""
     a = float(alpha)
     q = int(quad_segs)
-    originals = [_obstacle_geometry(o, q) for o in world.obstacles]
+    originals = [_obstacle_geometry(o, q) for o in obstacles]
     if union is None:
         union = shapely.union_all(originals)
-    xmin, ymin, xmax, ymax = world.bounds(0.0)
+    xmin, ymin, xmax, ymax = _bounds(obstacles, workspace)
     scale = max(1.0, a, xmax - xmin, ymax - ymin)
     if w_alpha is None:
-        w_alpha = eroded_free_space(world, a, q, union)
+        w_alpha = eroded_free_space(obstacles, workspace, a, q, union)
     # V_0 = W_α ⊕ B_α (Remark 4.2)
     opened = _polygons(w_alpha.buffer(a, quad_segs=q))
-    if world.workspace is not None:
+    if workspace is not None:
         if not opened:
             raise ValueError(f"W_α is empty for α = {a:g}: no free space is left")
         main, n_parts = _main_component(opened)
         ws = _ring_polygon(main.exterior.coords)
         if ws is None:
             raise ValueError(f"W_α is empty for α = {a:g}: no free space is left")
-        workspace: Workspace | None = Workspace(ws)
+        modified: Workspace | None = Workspace(ws)
         rings = [shapely.Polygon(r) for r in main.interiors]
         free: BaseGeometry = main
-        closed = world.workspace.to_shapely().difference(main)
+        closed = workspace.to_shapely().difference(main)
     else:
         # the component reaching the clipping box is the unbounded one; the others are
         # pockets enclosed by an obstacle, unreachable from it, and filled
@@ -297,19 +336,19 @@ def reshape_with(
         rings = [shapely.Polygon(r) for r in main.interiors]
         closed = shapely.union_all(rings) if rings else shapely.Polygon()
         free = shapely.Polygon()  # unbounded: V_0 is the complement of ``closed``
-        workspace = None
-    obstacles: list[Polygon] = []
+        modified = None
+    modified_obstacles: list[Polygon] = []
     kept: list[shapely.Polygon] = []
     for ring in rings:
         poly = _ring_polygon(ring.exterior.coords)
         if poly is not None:
-            obstacles.append(poly)
+            modified_obstacles.append(poly)
             kept.append(shapely.Polygon(poly.vertex_array))
     members, wall = _members(kept, originals, scale)
     return ReshapedWorld(
         alpha=a,
-        obstacles=tuple(obstacles),
-        workspace=workspace,
+        obstacles=tuple(modified_obstacles),
+        workspace=modified,
         free=free,
         closed=closed,
         members=tuple(members),
@@ -318,18 +357,3 @@ def reshape_with(
         free_components=n_parts,
         w_alpha=w_alpha,
     )
-
-
-def admissibility(world: World, alpha: float, ra: float, **options: Any) -> Admissibility:
-    """:func:`hybridnav.geometry.admissibility.admissibility` (Assumption 4.1, Lemma 4.3,
-    Assumption 4.2 for one α), re-exported here next to :func:`reshape`."""
-    from hybridnav.geometry.admissibility import admissibility as check
-
-    return check(world, alpha, ra, **options)
-
-
-def largest_admissible_alpha(world: World, ra: float, **options: Any) -> AlphaScan:
-    """:func:`hybridnav.geometry.admissibility.largest_admissible_alpha`, re-exported."""
-    from hybridnav.geometry.admissibility import largest_admissible_alpha as scan
-
-    return scan(world, ra, **options)

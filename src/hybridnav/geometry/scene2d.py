@@ -10,70 +10,48 @@ all of them in one compiled call on one packed float64 array.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
 import numpy as np
+from numba import types
 from numpy.typing import ArrayLike, NDArray
 
-from hybridnav._numba import fast_entry, pack_scene
-from hybridnav.geometry import _kernels2d as _k
-from hybridnav.geometry import _raycast2d as _rc
+import hybridnav.geometry._kernels2d as _k
+import hybridnav.geometry._raycast2d as _rc
+from hybridnav._numba import LazyEntry
+from hybridnav.geometry._scene import PackedScene, observe_many_arrays, points_array
 from hybridnav.geometry.shapes2d import Box, Disk, Ellipse, Polygon, Shape2D, Workspace
 
 __all__ = ["Scene2D"]
 
 
-_observe = fast_entry(_k.scene_observe)
-_clearance = fast_entry(_k.scene_clearance)
-_workspace_distance = fast_entry(_k.scene_workspace_distance)
-_closest = fast_entry(_k.scene_closest)
-_segment_distance = fast_entry(_k.scene_segment_distance)
-_ray_cast = fast_entry(_rc.scene_ray_cast)
+_RO1 = types.Array(types.float64, 1, "C", readonly=True)
+_F1 = types.Array(types.float64, 1, "C")
+_F = types.float64
+_I = types.int64
 
 
-def _pack(obstacles: Sequence[Shape2D], workspace: Workspace | None) -> NDArray[np.float64]:
-    """The packed scene of the kernels (see :func:`hybridnav._numba.pack_scene`)."""
-    return pack_scene(obstacles, workspace, (0.0, 0.0))
-
-
-class Scene2D:
+class Scene2D(PackedScene[Shape2D, Workspace]):
     """The obstacles O_1..O_b (and optionally a workspace W) of a 2D world.
 
     Obstacles are indexed 0..b−1 in the order given.  All query methods take plain
     Python floats (anything ``float()`` accepts is converted; None raises TypeError)
     and return Python scalars or tuples (no small arrays, which are slow); they are
-    exact (no polygonisation of disks or ellipses).
+    exact (no polygonisation of disks or ellipses).  Construction raises ValueError
+    unless every obstacle is a Polygon, Box, Disk or Ellipse and the workspace a
+    :class:`Workspace` or None.
     """
 
-    __slots__ = ("_data", "_obstacles", "_workspace")
-
-    def __init__(self, obstacles: Sequence[Shape2D], workspace: Workspace | None = None) -> None:
-        obs = tuple(obstacles)
-        for i, o in enumerate(obs):
-            if not isinstance(o, Polygon | Box | Disk | Ellipse):
-                raise ValueError(
-                    f"obstacle {i} must be a Polygon, Box, Disk or Ellipse, got {type(o)}"
-                )
-        if workspace is not None and not isinstance(workspace, Workspace):
-            raise ValueError(f"workspace must be a Workspace or None, got {type(workspace)}")
-        self._obstacles = obs
-        self._workspace = workspace
-        self._data = _pack(obs, workspace)
-
-    @property
-    def obstacles(self) -> tuple[Shape2D, ...]:
-        """The obstacle shapes, in index order."""
-        return self._obstacles
-
-    @property
-    def workspace(self) -> Workspace | None:
-        """The bounded workspace W, or None for the unbounded plane."""
-        return self._workspace
-
-    @property
-    def n_obstacles(self) -> int:
-        """The number b of obstacles (O_0 not counted)."""
-        return len(self._obstacles)
+    __slots__ = ()
+    _OBSTACLE_TYPES = (Polygon, Box, Disk, Ellipse)
+    # the hot-path kernels, compiled at their first use (hybridnav._numba.LazyEntry)
+    _observe = LazyEntry(_k.scene_observe, types.Tuple((_I, _F, _F, _F, _I, _F))(_RO1, _F, _F))
+    _clearance = LazyEntry(_k.scene_clearance, _F(_RO1, _F, _F))
+    _workspace_distance = LazyEntry(_k.scene_workspace_distance, _F(_RO1, _F, _F))
+    _closest = LazyEntry(_k.scene_closest, types.Tuple((_F, _F, _I))(_RO1, _I, _F, _F))
+    _segment_distance = LazyEntry(_k.scene_segment_distance, _F(_RO1, _I, _F, _F, _F, _F))
+    _ray_cast = LazyEntry(_rc.scene_ray_cast, types.void(_RO1, _F, _F, _F, _F, _F, _F1))
+    _WORKSPACE_TYPE = Workspace
+    _ORIGIN = (0.0, 0.0)
 
     def observe(self, px: float, py: float) -> tuple[int, float, float, float, int, float]:
         """(k, d, cx, cy, count, seg_d) at p = (px, py), over the obstacles only (not O_0).
@@ -84,15 +62,15 @@ class Scene2D:
         the origin.  Inside O_k: d = 0, Π = p, count = 1, seg_d = 0.  Without
         obstacles: (−1, inf, nan, nan, 0, inf).  One compiled call.
         """
-        return _observe(self._data, px, py)
+        return self._observe(self._data, px, py)
 
     def clearance(self, px: float, py: float) -> float:
         """min(d(p, O_W), d(p, O_0)): the true clearance, for collision checks."""
-        return _clearance(self._data, px, py)
+        return self._clearance(self._data, px, py)
 
     def workspace_distance(self, px: float, py: float) -> float:
         """d(p, O_0); inf when the scene has no workspace."""
-        return _workspace_distance(self._data, px, py)
+        return self._workspace_distance(self._data, px, py)
 
     def distances(self, px: float, py: float) -> NDArray[np.float64]:
         """The array of d(p, O_i), one entry per obstacle."""
@@ -103,30 +81,20 @@ class Scene2D:
     def closest(self, i: int, px: float, py: float) -> tuple[float, float, int]:
         """(cx, cy, count): Π(p, O_i) and its number of distinct closest points."""
         self._check_index(i)
-        return _closest(self._data, i, px, py)
+        return self._closest(self._data, i, px, py)
 
     def segment_distance(self, i: int, ax: float, ay: float, bx: float, by: float) -> float:
         """d(Ls(a, b), O_i)."""
         self._check_index(i)
-        return _segment_distance(self._data, i, ax, ay, bx, by)
+        return self._segment_distance(self._data, i, ax, ay, bx, by)
 
     def observe_many(self, points: ArrayLike) -> dict[str, NDArray[np.generic]]:
         """:meth:`observe` at every row of an (N, 2) array, in one compiled call.
 
         Returns arrays keyed ``k``, ``d``, ``cx``, ``cy``, ``count``, ``seg_d``.
         """
-        pts = np.array(points, dtype=np.float64, order="C")
-        if pts.ndim != 2 or pts.shape[1] != 2:
-            raise ValueError(f"points must have shape (N, 2), got {pts.shape}")
-        n = pts.shape[0]
-        out: dict[str, NDArray[np.generic]] = {
-            "k": np.empty(n, dtype=np.int64),
-            "d": np.empty(n),
-            "cx": np.empty(n),
-            "cy": np.empty(n),
-            "count": np.empty(n, dtype=np.int64),
-            "seg_d": np.empty(n),
-        }
+        pts = points_array(points, 2)
+        out = observe_many_arrays(pts.shape[0], 2)
         _k.scene_observe_many(
             self._data, pts, out["k"], out["d"], out["cx"], out["cy"], out["count"], out["seg_d"]
         )
@@ -177,7 +145,7 @@ class Scene2D:
             raise ValueError(f"max_range must be > 0, got {max_range!r}")
         if not math.isfinite(angle_min):
             raise ValueError(f"angle_min must be finite, got {angle_min!r}")
-        _ray_cast(self._data, px, py, angle_min, angle_increment, max_range, out)
+        self._ray_cast(self._data, px, py, angle_min, angle_increment, max_range, out)
         return out
 
     def ray_cast_many(
@@ -213,11 +181,3 @@ class Scene2D:
             self._data, pts, amins, float(angle_increment), float(max_range), out
         )
         return out
-
-    def _check_index(self, i: int) -> None:
-        if not 0 <= i < len(self._obstacles):
-            raise IndexError(f"obstacle index {i} out of range 0..{len(self._obstacles) - 1}")
-
-    def __repr__(self) -> str:
-        ws = "" if self._workspace is None else f", workspace={self._workspace!r}"
-        return f"Scene2D({len(self._obstacles)} obstacles{ws})"

@@ -10,28 +10,21 @@ casts the beams of a 3D range sensor against ∂O_W ∪ ∂W in one compiled cal
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
+from numba import types
 from numpy.typing import ArrayLike, NDArray
 
-from hybridnav._numba import fast_entry, pack_scene
-from hybridnav.geometry import _kernels3d as _k
+import hybridnav.geometry._kernels3d as _k
+from hybridnav._numba import LazyEntry
+from hybridnav.geometry._scene import PackedScene, observe_many_arrays, points_array
 from hybridnav.geometry.shapes3d import Box3D, Ellipsoid, Polytope, Shape3D, Sphere, Workspace3D
 
 __all__ = ["Scene3D"]
 
 
-_observe = fast_entry(_k.scene_observe)
-_clearance = fast_entry(_k.scene_clearance)
-_workspace_distance = fast_entry(_k.scene_workspace_distance)
-_closest = fast_entry(_k.scene_closest)
-_segment_distance = fast_entry(_k.scene_segment_distance)
-
-
-def _pack(obstacles: Sequence[Shape3D], workspace: Workspace3D | None) -> NDArray[np.float64]:
-    """The packed scene of the kernels (see :func:`hybridnav._numba.pack_scene`)."""
-    return pack_scene(obstacles, workspace, (0.0, 0.0, 0.0))
+_RO1 = types.Array(types.float64, 1, "C", readonly=True)
+_F = types.float64
+_I = types.int64
 
 
 def _directions(directions: ArrayLike) -> NDArray[np.float64]:
@@ -62,43 +55,30 @@ def _out(out: NDArray[np.float64] | None, n: int) -> NDArray[np.float64]:
     return out
 
 
-class Scene3D:
+class Scene3D(PackedScene[Shape3D, Workspace3D]):
     """The obstacles O_1..O_b (and optionally a workspace W) of a 3D world.
 
     Obstacles are indexed 0..b−1 in the order given.  Query methods take plain Python
     floats and return Python scalars or tuples; they are exact (spheres, boxes,
     polytopes) or solved to machine precision (ellipsoids), with no tessellation.
+    Construction raises ValueError unless every obstacle is a Sphere, Box3D, Ellipsoid
+    or Polytope and the workspace a :class:`Workspace3D` or None.
     """
 
-    __slots__ = ("_data", "_obstacles", "_workspace")
-
-    def __init__(self, obstacles: Sequence[Shape3D], workspace: Workspace3D | None = None) -> None:
-        obs = tuple(obstacles)
-        for i, o in enumerate(obs):
-            if not isinstance(o, Sphere | Box3D | Ellipsoid | Polytope):
-                raise ValueError(
-                    f"obstacle {i} must be a Sphere, Box3D, Ellipsoid or Polytope, got {type(o)}"
-                )
-        if workspace is not None and not isinstance(workspace, Workspace3D):
-            raise ValueError(f"workspace must be a Workspace3D or None, got {type(workspace)}")
-        self._obstacles = obs
-        self._workspace = workspace
-        self._data = _pack(obs, workspace)
-
-    @property
-    def obstacles(self) -> tuple[Shape3D, ...]:
-        """The obstacle shapes, in index order."""
-        return self._obstacles
-
-    @property
-    def workspace(self) -> Workspace3D | None:
-        """The bounded workspace W, or None for unbounded R³."""
-        return self._workspace
-
-    @property
-    def n_obstacles(self) -> int:
-        """The number b of obstacles (O_0 not counted)."""
-        return len(self._obstacles)
+    __slots__ = ()
+    _OBSTACLE_TYPES = (Sphere, Box3D, Ellipsoid, Polytope)
+    # the hot-path kernels, compiled at their first use (hybridnav._numba.LazyEntry)
+    _observe = LazyEntry(
+        _k.scene_observe, types.Tuple((_I, _F, _F, _F, _F, _I, _F))(_RO1, _F, _F, _F)
+    )
+    _clearance = LazyEntry(_k.scene_clearance, _F(_RO1, _F, _F, _F))
+    _workspace_distance = LazyEntry(_k.scene_workspace_distance, _F(_RO1, _F, _F, _F))
+    _closest = LazyEntry(_k.scene_closest, types.Tuple((_F, _F, _F, _I))(_RO1, _I, _F, _F, _F))
+    _segment_distance = LazyEntry(
+        _k.scene_segment_distance, _F(_RO1, _I, _F, _F, _F, _F, _F, _F)
+    )
+    _WORKSPACE_TYPE = Workspace3D
+    _ORIGIN = (0.0, 0.0, 0.0)
 
     def observe(
         self, px: float, py: float, pz: float
@@ -111,15 +91,15 @@ class Scene3D:
         from p to the origin.  Inside O_k: d = 0, Π = p, count = 1, seg_d = 0.  Without
         obstacles: (−1, inf, nan, nan, nan, 0, inf).  One compiled call.
         """
-        return _observe(self._data, px, py, pz)
+        return self._observe(self._data, px, py, pz)
 
     def clearance(self, px: float, py: float, pz: float) -> float:
         """min(d(p, O_W), d(p, O_0)): the true clearance, for collision checks."""
-        return _clearance(self._data, px, py, pz)
+        return self._clearance(self._data, px, py, pz)
 
     def workspace_distance(self, px: float, py: float, pz: float) -> float:
         """d(p, O_0); inf when the scene has no workspace."""
-        return _workspace_distance(self._data, px, py, pz)
+        return self._workspace_distance(self._data, px, py, pz)
 
     def distances(self, px: float, py: float, pz: float) -> NDArray[np.float64]:
         """The array of d(p, O_i), one entry per obstacle."""
@@ -130,33 +110,22 @@ class Scene3D:
     def closest(self, i: int, px: float, py: float, pz: float) -> tuple[float, float, float, int]:
         """(cx, cy, cz, count): Π(p, O_i) and its number of distinct closest points (1)."""
         self._check_index(i)
-        return _closest(self._data, i, px, py, pz)
+        return self._closest(self._data, i, px, py, pz)
 
     def segment_distance(
         self, i: int, ax: float, ay: float, az: float, bx: float, by: float, bz: float
     ) -> float:
         """d(Ls(a, b), O_i)."""
         self._check_index(i)
-        return _segment_distance(self._data, i, ax, ay, az, bx, by, bz)
+        return self._segment_distance(self._data, i, ax, ay, az, bx, by, bz)
 
     def observe_many(self, points: ArrayLike) -> dict[str, NDArray[np.generic]]:
         """:meth:`observe` at every row of an (N, 3) array, in one compiled call.
 
         Returns arrays keyed ``k``, ``d``, ``cx``, ``cy``, ``cz``, ``count``, ``seg_d``.
         """
-        pts = np.array(points, dtype=np.float64, order="C")
-        if pts.ndim != 2 or pts.shape[1] != 3:
-            raise ValueError(f"points must have shape (N, 3), got {pts.shape}")
-        n = pts.shape[0]
-        out: dict[str, NDArray[np.generic]] = {
-            "k": np.empty(n, dtype=np.int64),
-            "d": np.empty(n),
-            "cx": np.empty(n),
-            "cy": np.empty(n),
-            "cz": np.empty(n),
-            "count": np.empty(n, dtype=np.int64),
-            "seg_d": np.empty(n),
-        }
+        pts = points_array(points, 3)
+        out = observe_many_arrays(pts.shape[0], 3)
         _k.scene_observe_many(
             self._data,
             pts,
@@ -253,11 +222,3 @@ class Scene3D:
             res,
         )
         return res
-
-    def _check_index(self, i: int) -> None:
-        if not 0 <= i < len(self._obstacles):
-            raise IndexError(f"obstacle index {i} out of range 0..{len(self._obstacles) - 1}")
-
-    def __repr__(self) -> str:
-        ws = "" if self._workspace is None else f", workspace={self._workspace!r}"
-        return f"Scene3D({len(self._obstacles)} obstacles{ws})"

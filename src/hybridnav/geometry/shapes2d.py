@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from shapely.geometry.base import BaseGeometry
 from shapely.validation import explain_validity
 
-from hybridnav.geometry import _kernels2d as _k
+import hybridnav.geometry._kernels2d as _k
 
 FloatArray: TypeAlias = NDArray[np.float64]
 

@@ -18,13 +18,12 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import TypeAlias
+from typing import Any, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull, QhullError
 
-from hybridnav.geometry import _kernels3d as _k
+import hybridnav.geometry._kernels3d as _k
 
 FloatArray: TypeAlias = NDArray[np.float64]
 IntArray: TypeAlias = NDArray[np.int64]
@@ -569,6 +568,8 @@ class Polytope(_Obstacle3D):
                 "polytope points must be affinely independent (not all in a plane); "
                 f"singular values {sv}"
             )
+        from scipy.spatial import ConvexHull, QhullError  # only for polytopes: not at import
+
         try:
             hull = ConvexHull(pts)
         except QhullError as exc:
@@ -579,7 +580,7 @@ class Polytope(_Obstacle3D):
         )
         self._build(pts, hull)
 
-    def _build(self, pts: FloatArray, hull: ConvexHull) -> None:
+    def _build(self, pts: FloatArray, hull: Any) -> None:
         hv = np.asarray(hull.vertices, dtype=np.int64)
         remap = -np.ones(len(pts), dtype=np.int64)
         remap[hv] = np.arange(len(hv))

@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Generic, Literal, Protocol, TypeVar
 
 import numpy as np
@@ -126,6 +126,27 @@ class SolverConfig:
     max_steps: int | None = None
     """Integration steps after which the run ends ``timeout`` (termination ``max_steps``);
     None: ``STEP_BUDGET_FACTOR``·⌈t_max/dt⌉ + 10,000."""
+
+    def for_run(
+        self,
+        *,
+        goal_tolerance: float,
+        stall_window: float | None = DEFAULT_STALL_WINDOW,
+        stall_distance: float = DEFAULT_STALL_DISTANCE,
+        max_wall_time: float = DEFAULT_MAX_WALL_TIME,
+        control_period: float | None = None,
+    ) -> SolverConfig:
+        """These settings with a run's bounds: the stall test (applied farther than
+        max(goal_tolerance, 2δ) from the target), the wall-time bound and, when given,
+        the sampled-data period."""
+        return replace(
+            self,
+            control_period=self.control_period if control_period is None else control_period,
+            stall_window=stall_window,
+            stall_distance=stall_distance,
+            stall_radius=max(goal_tolerance, 2.0 * stall_distance),
+            max_wall_time=max_wall_time,
+        )
 
     @property
     def step_budget(self) -> int:

@@ -33,7 +33,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from hybridnav.log import msgdefs
+import hybridnav.log.msgdefs as msgdefs
 from hybridnav.sensors.scan import LaserScan
 
 __all__ = ["TOPICS", "McapLog", "require_log_extra"]

@@ -115,7 +115,7 @@ tangent to a fillet of the closing (radius α) a disk of radius vr > α reaches 
 fillet's centre into the walls of the corner it fills, by (vr − α)(1 − 1/√2) at a right
 angle.  Both are checked on generated worlds
 that pass the loader's Assumption-4.2 check
-(:func:`hybridnav.geometry.admissibility.check_assumption_4_2`):
+(:func:`hybridnav.control.admissibility.check_assumption_4_2`):
 ``tests/perception/test_ring2d_certificate.py``.  *From a LiDAR the assumption cannot
 be checked* (the map is unknown, and the loader does not require it for a LiDAR
 scenario: ``require_assumption_4_2: false``), and the controller does not rely on it:
@@ -135,9 +135,12 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from hybridnav.compile_notice import install as install_compile_notice
 from hybridnav.perception.base import Observation
 from hybridnav.perception.scan2d import ScanPerception, _segment_core, is_full_circle
 from hybridnav.sensors.scan import LaserScan
+
+install_compile_notice()
 
 __all__ = ["DEFAULT_CORNER_ANGLE", "RingScanPerception", "corner_allowance", "ring_center"]
 

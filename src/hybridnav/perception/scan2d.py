@@ -30,9 +30,12 @@ import numpy as np
 from numba import njit, types
 from numpy.typing import ArrayLike, NDArray
 
-from hybridnav._numba import fast_entry
+from hybridnav._numba import LazyEntry
+from hybridnav.compile_notice import install as install_compile_notice
 from hybridnav.perception.base import Observation
 from hybridnav.sensors.scan import LaserScan
+
+install_compile_notice()
 
 if TYPE_CHECKING:
     from hybridnav.geometry import Scene2D
@@ -72,11 +75,6 @@ _RESEED beams, so the rounding drift of the recurrence stays ~1e-14."""
 
 # -- the compiled kernel -------------------------------------------------------------------
 
-_RO1 = types.Array(types.float64, 1, "C", readonly=True)
-_I1D = types.Array(types.int64, 1, "C")
-_F = types.float64
-_I = types.int64
-_B = types.boolean
 
 
 @njit(cache=True, inline="always")
@@ -182,7 +180,7 @@ def _smooth_kernel(
     return out
 
 
-@njit(types.Tuple((_I, _I, _F))(_RO1, _F, _F, _F, _F, _B, _I1D, _I1D), cache=True)
+@njit(cache=True)
 def _segment_kernel(
     ranges: NDArray[np.float64],
     inc: float,
@@ -197,10 +195,7 @@ def _segment_kernel(
     return _segment_core(ranges, inc, rmin, rmax, gap, full, labels, starts)
 
 
-@njit(
-    types.Tuple((_F, _I, _F, _F, _I, _F))(_RO1, _F, _F, _F, _F, _F, _F, _F, _F, _B, _F),
-    cache=True,
-)
+@njit(cache=True)
 def _observe_kernel(
     ranges: NDArray[np.float64],
     angle_min: float,
@@ -290,7 +285,6 @@ def _observe_kernel(
     return (d, k, px, py, ncl, seg_d)
 
 
-_observe = fast_entry(_observe_kernel)
 
 
 # -- helpers ---------------------------------------------------------------------------------
@@ -420,6 +414,13 @@ def _positive(name: str, v: float, allow_zero: bool = False) -> float:
     return f
 
 
+_RO1 = types.Array(types.float64, 1, "C", readonly=True)
+_RO2 = types.Array(types.float64, 2, "C", readonly=True)
+_F = types.float64
+_I = types.int64
+_B = types.boolean
+
+
 @dataclass(frozen=True)
 class ScanPerception:
     """Algorithm 2: d, Π, k and the straight-path test of the nearest obstacle, from a scan.
@@ -480,6 +481,12 @@ class ScanPerception:
     O_1..O_b only.  For a convex W, O_0 never triggers J_0: along Ls(x, 0) the distance
     to O_0 is concave, hence at least min(d(x, O_0), d(0, O_0)) ≥ ra.
     """
+
+    _observe = LazyEntry(
+        _observe_kernel,
+        types.Tuple((_F, _I, _F, _F, _I, _F))(_RO1, _F, _F, _F, _F, _F, _F, _F, _F, _B, _F),
+    )
+    """The observation kernel, compiled at its first use (hybridnav._numba.LazyEntry)."""
 
     radius: float
     safety_margin: float
@@ -583,7 +590,7 @@ class ScanPerception:
         the scan's zero bearing.  One compiled call.
         """
         inc = scan.angle_increment
-        d, k, px, py, ncl, seg_d = _observe(
+        d, k, px, py, ncl, seg_d = self._observe(
             self.smoothed(scan),
             scan.angle_min,
             inc,

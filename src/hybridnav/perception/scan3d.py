@@ -36,9 +36,12 @@ import numpy as np
 from numba import njit, types
 from numpy.typing import ArrayLike, NDArray
 
-from hybridnav._numba import fast_entry
+from hybridnav._numba import LazyEntry
+from hybridnav.compile_notice import install as install_compile_notice
 from hybridnav.perception.base import Observation3D
 from hybridnav.sensors.lidar3d import PointCloud
+
+install_compile_notice()
 
 if TYPE_CHECKING:
     from hybridnav.geometry.scene3d import Scene3D
@@ -99,11 +102,6 @@ MAX_CLOSEST_COUNT = 16
 """``n_closest`` counts at most this many groups of minimisers (a robot at the centre of
 a ball-shaped workspace has a sphere of them)."""
 
-_RO1 = types.Array(types.float64, 1, "C", readonly=True)
-_RO2 = types.Array(types.float64, 2, "C", readonly=True)
-_I1 = types.Array(types.int64, 1, "C")
-_F = types.float64
-_I = types.int64
 
 _GRID_ATOL = 1e-9
 """Two beams whose direction z-components differ by more than this are on two rings."""
@@ -221,7 +219,7 @@ def _cluster_core(
     return istar, dmin, nv
 
 
-@njit(types.Tuple((_I, _I))(_RO1, _RO2, _I, _F, _F, _I1), cache=True)
+@njit(cache=True)
 def _labels_kernel(
     ranges: NDArray[np.float64],
     dirs: NDArray[np.float64],
@@ -280,12 +278,7 @@ def _dropped_run(ranges: NDArray[np.float64], n_az: int, i: int, max_run: int) -
     return worst
 
 
-@njit(
-    types.Tuple((_F, _I, _F, _F, _F, _I, _F, _F))(
-        _RO1, _RO2, _I, _F, _F, _F, _F, _F, _F, _F, _F, _F, _F, _I
-    ),
-    cache=True,
-)
+@njit(cache=True)
 def _observe_kernel(
     ranges: NDArray[np.float64],
     dirs: NDArray[np.float64],
@@ -387,7 +380,6 @@ def _observe_kernel(
     return (d, k, px, py, pz, ncl, seg_d, seg_raw)
 
 
-_observe = fast_entry(_observe_kernel)
 """The observe kernel without the dispatcher: its arrays are a PointCloud's, always
 C-contiguous read-only float64 (PointCloud stores them so)."""
 
@@ -557,6 +549,13 @@ def _positive(name: str, v: float, allow_zero: bool = False) -> float:
     return f
 
 
+_RO1 = types.Array(types.float64, 1, "C", readonly=True)
+_RO2 = types.Array(types.float64, 2, "C", readonly=True)
+_F = types.float64
+_I = types.int64
+_B = types.boolean
+
+
 class ScanPerception3D:
     """Algorithm 5: d, Π, ∂O_c and the landing test of the closest obstacle, from a cloud.
 
@@ -679,6 +678,14 @@ class ScanPerception3D:
     ``origin`` is not used.
     """
 
+    _observe = LazyEntry(
+        _observe_kernel,
+        types.Tuple((_F, _I, _F, _F, _F, _I, _F, _F))(
+        _RO1, _RO2, _I, _F, _F, _F, _F, _F, _F, _F, _F, _F, _F, _I
+    ),
+    )
+    """The observation kernel, compiled at its first use (hybridnav._numba.LazyEntry)."""
+
     __slots__ = (
         "_cache",
         "conservative",
@@ -774,7 +781,7 @@ class ScanPerception3D:
         xv = np.asarray(x, dtype=np.float64)
         n_az, d_az, d_el = self._grid(cloud)
         sigma = cloud.noise_std if self.noise_std is None else self.noise_std
-        return _observe(
+        return self._observe(
             cloud.ranges,
             cloud.directions,
             n_az,

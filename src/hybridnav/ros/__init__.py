@@ -1,9 +1,10 @@
 """ROS 2 deployment (the ``ros`` extra): the hybridnav node and a test simulator node.
 
-:mod:`hybridnav.ros.navigator`, :mod:`hybridnav.ros.messages`,
-:mod:`hybridnav.ros.pose_history`, :mod:`hybridnav.ros.kinematic_sim` and
-:mod:`hybridnav.ros.faults` are plain Python (no rclpy): the node's logic, message checks,
-scan/pose pairing, the simulated plant and the malformed scans of the ROS soak.
+:mod:`hybridnav.ros.parameters`, :mod:`hybridnav.ros.navigator`,
+:mod:`hybridnav.ros.messages`, :mod:`hybridnav.ros.pose_history`,
+:mod:`hybridnav.ros.kinematic_sim` and :mod:`hybridnav.ros.faults` are plain Python (no
+rclpy): the node's parameters (declared once), its logic, message checks, scan/pose
+pairing, the simulated plant and the malformed scans of the ROS soak.
 :mod:`hybridnav.ros.node` and :mod:`hybridnav.ros.sim_node` import rclpy.  :func:`main`
 is the ``hybridnav-ros-node`` entry point: the node, or a one-line error naming the extra
 when rclpy is missing.

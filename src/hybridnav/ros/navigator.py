@@ -20,8 +20,8 @@ the LiDAR's 5 Hz, §4.7.1):
    origin): x = (x − g_x, y − g_y), θ unchanged;
 4. ``UnicycleController.step(pose, q, perception)`` — the same call the simulators make —
    with a perception that answers from that one scan taken at that pose (chapter 4: the
-   virtual ring of :class:`~hybridnav.perception.ring2d.RingScanPerception`, through the
-   registry's ``scan_perception`` hook);
+   virtual ring of :class:`~hybridnav.perception.ring2d.RingScanPerception`), built by
+   :func:`hybridnav.assembly.scan_perception_2d` as for every scenario run from a LiDAR;
 5. within ``goal_tolerance`` of the goal the command is zero (``reached``).
 
 The robot is stopped (zero command, :meth:`Navigator.watchdog`) while no scan has been
@@ -43,8 +43,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -53,210 +52,17 @@ from numpy.typing import NDArray
 from hybridnav.errors import ParameterError
 from hybridnav.perception.base import Observation
 from hybridnav.ros.messages import (
-    BELOW_RANGE_MIN,
     BadMessage,
     pose_from_odometry,
     scan_from_message,
     stamp_seconds,
     widest_gap,
 )
+from hybridnav.ros.parameters import CONTROLLER_TYPE, NavigatorSettings
 from hybridnav.ros.pose_history import Pose2D, PoseHistory
 from hybridnav.sensors.scan import LaserScan
 
 __all__ = ["Command", "Navigator", "NavigatorSettings", "OneScanPerception", "ScanRules"]
-
-CONTROLLER_TYPE = "hybrid_nonconvex_2d"
-"""The controller the node runs: chapter 4 from a LiDAR (the thesis's Turtlebot3 run)."""
-
-
-@dataclass(frozen=True)
-class NavigatorSettings:
-    """The node's ROS parameters, with the thesis's names (SPEC §2, §4.7.1 defaults).
-
-    Controller (4.10), Algorithms 3–4: ``r`` robot radius (Turtlebot3 Burger 0.105 m),
-    ``rs`` safety margin, ``alpha`` the reshaping radius α > ra, ``gamma`` γ ∈ (0, α − ra)
-    (0: (α − ra)/2), ``gamma_s`` γs ∈ (0, γ) (0: γ/2; Algorithm 4's β = ra + γs),
-    ``epsilon`` ε the exit hysteresis (4.22), ε < ra, ``delta`` δ the ball B_δ(0) of
-    (4.21), ``kappa_s``, ``kappa_r`` the gains of (4.10a), ``direction`` ±1,
-    ``smoothing_beams`` (odd). Unicycle mapping (4.47)–(4.48): ``kappa_nu``,
-    ``kappa_omega``, ``n``, ``max_speed`` νmax, ``max_turn_rate`` ωmax; ``control_rate``
-    the LiDAR's rate (Hz) the band is checked for (:func:`~hybridnav.control.unicycle.
-    unicycle_check`: the landing overshoot of a unicycle at that rate must stay within rs).
-
-    Defaults: the Turtlebot3 Burger run of §4.7.1 (rs = 0.03, α = 0.3, gains 1, 5 Hz) with
-    the two changes of the shipped ``fig4-20`` scenario: ε = 0.12, because Lemma 4.5
-    bounds ε by ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra) < ra = 0.135 whatever the
-    world (the thesis's 0.15 is never admissible), and the layers γ = 0.16, γs = 0.12,
-    which the unicycle's turn at 5 Hz needs (γ = (α − ra)/2 fails the check).
-    Goal: ``goal_x``, ``goal_y`` in ``odom_frame``, ``goal_tolerance``.  Safety:
-    ``scan_timeout``, ``odom_timeout`` (s), ``max_invalid_fraction`` a global cap on the
-    fraction of NaN beams (the controller's own rule is :class:`ScanRules`' widest invalid
-    sector), ``max_future_stamp`` (s) how far a stamp may lead the node's clock,
-    ``below_range_min`` how a finite range below range_min is read (``obstacle`` at
-    range_min, or ``invalid``: see :data:`~hybridnav.ros.messages.BELOW_RANGE_MIN`),
-    ``history`` (s of odometry kept), ``watchdog_rate`` (Hz).  Frames: ``odom_frame``
-    (odometry and goals), ``scan_frame`` (the LiDAR, assumed at the robot's centre with
-    its zero bearing along the heading), ``base_frame`` (the robot's: the frame of a
-    stamped command).  ``cmd_vel_stamped``: publish geometry_msgs/TwistStamped instead of
-    Twist (Turtlebot3's ``enable_stamped_cmd_vel``, Nav2's default from Jazzy on).
-    ``mcap_file``: log the run there ("" = no log).
-    """
-
-    r: float = 0.105
-    rs: float = 0.03
-    alpha: float = 0.3
-    gamma: float = 0.16
-    gamma_s: float = 0.12
-    epsilon: float = 0.12
-    delta: float = 0.05
-    kappa_s: float = 1.0
-    kappa_r: float = 1.0
-    direction: int = 1
-    smoothing_beams: int = 1
-    kappa_nu: float = 1.0
-    kappa_omega: float = 1.0
-    n: int = 1
-    max_speed: float = 0.15
-    max_turn_rate: float = 2.84
-    control_rate: float = 5.0
-    goal_x: float = 0.0
-    goal_y: float = 0.0
-    goal_tolerance: float = 0.05
-    scan_timeout: float = 0.5
-    odom_timeout: float = 0.5
-    max_invalid_fraction: float = 0.5
-    max_future_stamp: float = 0.1
-    below_range_min: str = "obstacle"
-    history: float = 2.0
-    watchdog_rate: float = 10.0
-    odom_frame: str = "odom"
-    scan_frame: str = "base_scan"
-    base_frame: str = "base_link"
-    cmd_vel_stamped: bool = False
-    mcap_file: str = ""
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any]) -> NavigatorSettings:
-        """Settings from a name → value mapping (ParameterError naming the key for an
-        unknown name or a value of the wrong type; an integer is taken for a float)."""
-        defaults = cls()
-        known = {f.name for f in fields(cls)}
-        unknown = set(values) - known
-        if unknown:
-            raise ParameterError(sorted(unknown)[0], f"unknown parameter; known: {sorted(known)}")
-        typed: dict[str, Any] = {}
-        for key, v in values.items():
-            want = type(getattr(defaults, key))
-            if want is float and isinstance(v, int) and not isinstance(v, bool):
-                v = float(v)
-            if type(v) is not want:
-                raise ParameterError(
-                    key, f"must be of type {want.__name__}, got {v!r} ({type(v).__name__})"
-                )
-            typed[key] = v
-        return replace(defaults, **typed)
-
-    def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @property
-    def ra(self) -> float:
-        return self.r + self.rs
-
-    def controller_params(self) -> Any:
-        """The chapter-4 parameters, checked (ParameterError names the key)."""
-        from hybridnav.control.nonconvex2d import Nonconvex2DParams
-
-        def pos(key: str, allow_zero: bool = False) -> float:
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise ParameterError(key, f"must be a finite number, got {v!r}")
-            if v < 0.0 or (v == 0.0 and not allow_zero):
-                raise ParameterError(key, f"must be {'≥' if allow_zero else '>'} 0, got {v!r}")
-            return float(v)
-
-        r = pos("r", allow_zero=True)
-        rs = pos("rs")
-        alpha = pos("alpha")
-        ra = r + rs
-        if not alpha > ra:
-            raise ParameterError("alpha", f"α = {alpha:g} must exceed ra = r + rs = {ra:g}")
-        gamma = pos("gamma", allow_zero=True) or 0.5 * (alpha - ra)
-        if not gamma < alpha - ra:
-            raise ParameterError("gamma", f"γ = {gamma:g} must lie in (0, α − ra = {alpha - ra:g})")
-        gamma_s = pos("gamma_s", allow_zero=True) or 0.5 * gamma
-        if not gamma_s < gamma:
-            raise ParameterError("gamma_s", f"γs = {gamma_s:g} must lie in (0, γ = {gamma:g})")
-        epsilon = pos("epsilon")
-        if not epsilon < ra:
-            raise ParameterError(
-                "epsilon",
-                f"ε = {epsilon:g} must be below ra = r + rs = {ra:g}: Lemma 4.5 bounds it by "
-                "ε_h = √(d(0, O^M)² − ra²) − (d(0, O^M) − ra) < ra (4.23)",
-            )
-        if self.direction not in (1, -1) or isinstance(self.direction, bool):
-            raise ParameterError("direction", f"must be 1 or -1, got {self.direction!r}")
-        w = self.smoothing_beams
-        if isinstance(w, bool) or not isinstance(w, int) or w < 1 or w % 2 == 0:
-            raise ParameterError("smoothing_beams", f"must be an odd integer ≥ 1, got {w!r}")
-        return Nonconvex2DParams(
-            r=r,
-            rs=rs,
-            alpha=alpha,
-            gamma=gamma,
-            gamma_s=gamma_s,
-            kappa_s=pos("kappa_s"),
-            kappa_r=pos("kappa_r"),
-            epsilon=epsilon,
-            delta=pos("delta"),
-            direction=int(self.direction),
-            # from a LiDAR, avoidance ends at d ≥ ra + α (Algorithm 4, line 26), as the
-            # scenario loader's sensing default for chapter 4 from a scan
-            band_exit="alpha",
-        )
-
-    def unicycle_params(self) -> Any:
-        """The velocity mapping's parameters (ParameterError names the key)."""
-        from hybridnav.control.unicycle import UnicycleParams
-
-        return UnicycleParams(
-            max_speed=self.max_speed,
-            max_turn_rate=self.max_turn_rate,
-            kappa_nu=self.kappa_nu,
-            kappa_omega=self.kappa_omega,
-            n=self.n,
-        )
-
-    def check(self) -> None:
-        """Check the settings that are not the controller's (ParameterError)."""
-        for key in ("goal_x", "goal_y"):
-            if not math.isfinite(getattr(self, key)):
-                raise ParameterError(key, f"must be finite, got {getattr(self, key)!r}")
-        for key in ("goal_tolerance", "scan_timeout", "odom_timeout", "history", "watchdog_rate",
-                    "control_rate"):
-            v = getattr(self, key)
-            if not (math.isfinite(v) and v > 0.0):
-                raise ParameterError(key, f"must be a finite number > 0, got {v!r}")
-        if not 0.0 <= self.max_invalid_fraction <= 1.0:
-            raise ParameterError(
-                "max_invalid_fraction", f"must lie in [0, 1], got {self.max_invalid_fraction!r}"
-            )
-        f = self.max_future_stamp
-        if not (math.isfinite(f) and 0.0 <= f < self.scan_timeout):
-            raise ParameterError(
-                "max_future_stamp",
-                f"must lie in [0, scan_timeout = {self.scan_timeout:g}) s, got {f!r}",
-            )
-        if self.below_range_min not in BELOW_RANGE_MIN:
-            raise ParameterError(
-                "below_range_min",
-                f"must be one of {', '.join(BELOW_RANGE_MIN)}, got {self.below_range_min!r}",
-            )
-        if self.history < self.scan_timeout:
-            raise ParameterError(
-                "history", f"must be at least scan_timeout = {self.scan_timeout:g} s"
-            )
-
 
 @dataclass(frozen=True)
 class ScanRules:
@@ -330,6 +136,7 @@ class ScanRules:
         ra = float(params.r + params.rs)
         vr = ra + float(params.gamma)
         hold = settings.scan_timeout + 1.0 / settings.watchdog_rate
+        max_turn_rate = settings.unicycle_params().max_turn_rate
         return cls(
             alpha=float(params.alpha),
             r=float(params.r),
@@ -337,7 +144,7 @@ class ScanRules:
             vr=vr,
             rs=float(params.rs),
             max_beam_gap=2.0 * math.asin(min(1.0, params.rs / (2.0 * vr))),
-            reach=min(math.pi, 0.5 * math.pi + settings.max_turn_rate * hold),
+            reach=min(math.pi, 0.5 * math.pi + max_turn_rate * hold),
         )
 
     @property
@@ -439,7 +246,7 @@ class Navigator:
     seconds (``now``), stamps the messages'."""
 
     def __init__(self, settings: NavigatorSettings) -> None:
-        from hybridnav.control.nonconvex2d import HybridNonconvex2D
+        from hybridnav.assembly import scan_perception_2d
         from hybridnav.control.registry import family
         from hybridnav.control.unicycle import UnicycleController, unicycle_check
 
@@ -448,11 +255,14 @@ class Navigator:
         self.params = settings.controller_params()
         uparams = settings.unicycle_params()
         unicycle_check(self.params, uparams, settings.control_rate)
-        controller = HybridNonconvex2D(self.params)
-        self.unicycle = UnicycleController(controller, uparams)
-        hook = family(CONTROLLER_TYPE).scan_perception
-        assert hook is not None
-        self.perception = hook(self.params, settings.smoothing_beams)
+        fam = family(CONTROLLER_TYPE)
+        self.unicycle = UnicycleController(fam.make_controller(self.params), uparams)
+        try:  # the perception checks the window (odd, ≥ 1); no range noise is assumed
+            self.perception = scan_perception_2d(fam, self.params, settings.smoothing_beams, 0.0)
+        except ValueError as e:
+            raise ParameterError(
+                "smoothing_beams", str(e).removeprefix("smoothing_beams ")
+            ) from None
         self.rules = ScanRules.for_settings(settings, self.params)
         self.history = PoseHistory(settings.history)
         self.goal = (float(settings.goal_x), float(settings.goal_y))

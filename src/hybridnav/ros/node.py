@@ -9,9 +9,11 @@ on ``goal_pose``.  For visualisation it publishes ``~/mode`` (std_msgs/Int8, the
 rejected-message counts, the scan stamp and compute time of the last update, and for a
 refused message its reason and detail).  A refused scan or odometry message stops the
 robot: a zero command on ``cmd_vel`` with the refusal as its reason, a warning in the log
-(throttled to one a second), and one more in the counts.  Parameters: see
-:class:`~hybridnav.ros.navigator.NavigatorSettings` (the thesis's names); ``mcap_file``
-also logs the run (the ``log`` extra).  The logic lives in
+(throttled to one a second), and one more in the counts.  Parameters: the declarations
+of :mod:`hybridnav.ros.parameters` (the controller's from the family's keys, with the
+thesis's names; the node's own from :class:`~hybridnav.ros.parameters.NavigatorSettings`),
+each with its ``ros2 param describe`` text; ``mcap_file`` also logs the run (the ``log``
+extra).  The logic lives in
 :class:`~hybridnav.ros.navigator.Navigator`; this module only adapts it to rclpy.
 
 Run it with ``python -m hybridnav.ros.node --ros-args -p alpha:=0.3 ...`` (docs/ros2.md).
@@ -29,7 +31,6 @@ import signal
 import sys
 import threading
 from collections.abc import Sequence
-from dataclasses import fields
 from typing import Any
 
 import rclpy
@@ -47,56 +48,16 @@ from std_msgs.msg import Int8, String
 
 from hybridnav.errors import ParameterError
 from hybridnav.ros.messages import BadMessage, goal_from_pose_stamped
-from hybridnav.ros.navigator import Command, Navigator, NavigatorSettings
+from hybridnav.ros.navigator import Command, Navigator
+from hybridnav.ros.parameters import NavigatorSettings, node_parameters
 
 __all__ = ["HybridnavNode", "main"]
 
 _log = logging.getLogger(__name__)
 
 
-DESCRIPTIONS: dict[str, str] = {
-    "r": "robot radius r (m); Turtlebot3 Burger 0.105",
-    "rs": "safety margin rs (m); ra = r + rs",
-    "alpha": "reshaping radius α > ra of M(O_W, α) (4.4) (m)",
-    "gamma": "band width γ ∈ (0, α − ra) (m); 0: (α − ra)/2",
-    "gamma_s": "landing layer γs ∈ (0, γ) (4.19) (m); β = ra + γs; 0: γ/2",
-    "epsilon": "exit hysteresis ε of (4.22), ε < ra (m)",
-    "delta": "radius δ of the ball B_δ(0) of (4.21) (m)",
-    "kappa_s": "move-to-target gain κs of (4.10a)",
-    "kappa_r": "obstacle-avoidance speed κr of (4.10a) (m/s)",
-    "direction": "avoidance direction m after a jump: 1 clockwise, -1 counter-clockwise",
-    "smoothing_beams": "odd moving-median window on the ranges (5 for a noisy LiDAR)",
-    "kappa_nu": "speed gain κν of (4.47)",
-    "kappa_omega": "turn gain κω of (4.48)",
-    "n": "exponent n of cos^2n((θ − θd)/2) in (4.47)",
-    "max_speed": "νmax (m/s); Burger 0.15",
-    "max_turn_rate": "ωmax (rad/s); Burger 2.84",
-    "control_rate": "the LiDAR's rate (Hz) the unicycle's band is checked for; Burger 5",
-    "goal_x": "goal x in odom_frame (m); settable at run time",
-    "goal_y": "goal y in odom_frame (m); settable at run time",
-    "goal_tolerance": "stop within this distance of the goal (m)",
-    "scan_timeout": "stop when no usable scan for this long (s); older scans are refused",
-    "odom_timeout": "stop when no odometry for this long (s)",
-    "max_invalid_fraction": "global cap: refuse a scan with a larger fraction of NaN beams "
-    "(the controller's rule is the widest invalid sector, derived from r, rs, gamma)",
-    "max_future_stamp": "refuse scans and odometry stamped more than this ahead of the "
-    "node's clock (s); in [0, scan_timeout)",
-    "below_range_min": "a finite range below range_min is an 'obstacle' at range_min "
-    "(default) or 'invalid' (NaN; drivers that write 0 for no echo); -inf is always an "
-    "obstacle at range_min",
-    "history": "seconds of odometry kept to pair scans with poses (≥ scan_timeout)",
-    "watchdog_rate": "rate (Hz) of the stale-input check",
-    "odom_frame": "frame of odometry and goals",
-    "scan_frame": "frame of the scans (the LiDAR at the robot's centre, zero bearing ahead)",
-    "base_frame": "the robot's frame (header of a stamped command)",
-    "cmd_vel_stamped": "publish geometry_msgs/TwistStamped on cmd_vel instead of Twist",
-    "mcap_file": "record the run to this MCAP file ('' = no log; the 'log' extra)",
-}
-"""``ros2 param describe`` texts of the parameters (see NavigatorSettings)."""
-
-
 def _coerce(default: Any, value: Any) -> Any:
-    """A parameter value with the settings field's type (ROS gives 1 for 1.0)."""
+    """A parameter value with its declaration's type (ROS gives 1 for 1.0)."""
     if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     return value
@@ -107,18 +68,16 @@ class HybridnavNode(Node):
 
     def __init__(self, node_name: str = "hybridnav", **kwargs: Any) -> None:
         super().__init__(node_name, **kwargs)
-        defaults = NavigatorSettings()
         values: dict[str, Any] = {}
-        for f in fields(NavigatorSettings):
-            d = getattr(defaults, f.name)
+        for p in node_parameters():
             self.declare_parameter(
-                f.name,
-                d,
+                p.name,
+                p.default,
                 ParameterDescriptor(
-                    name=f.name, description=DESCRIPTIONS.get(f.name, ""), dynamic_typing=True
+                    name=p.name, description=p.description, dynamic_typing=True
                 ),
             )
-            values[f.name] = _coerce(d, self.get_parameter(f.name).value)
+            values[p.name] = _coerce(p.default, self.get_parameter(p.name).value)
         try:
             settings = NavigatorSettings.from_mapping(values)
             self.navigator = Navigator(settings)
@@ -148,8 +107,9 @@ class HybridnavNode(Node):
                 raise ValueError(f"hybridnav node: parameter mcap_file: {e}") from None
         self._stopped_reason: str | None = None
         self.commands_sent = 0
+        params = self.navigator.params
         self.get_logger().info(
-            f"hybridnav: chapter-4 controller, ra = {s.ra:g}, α = {s.alpha:g}, "
+            f"hybridnav: chapter-4 controller, ra = {params.ra:g}, α = {params.alpha:g}, "
             f"goal ({s.goal_x:g}, {s.goal_y:g}) in {s.odom_frame!r}, scans in {s.scan_frame!r}"
         )
 

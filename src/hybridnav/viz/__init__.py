@@ -5,12 +5,15 @@ with plotly (extra ``html``), as an interactive HTML view.
 An optional adapter on top of the core (it needs matplotlib).  Nothing here selects a
 matplotlib backend or touches pyplot: figures are ``matplotlib.figure.Figure`` objects
 with an Agg canvas (:func:`new_figure`), and the ``plot_*`` functions draw on axes the
-caller provides.  Coordinates are drawn in the USER frame: target-frame states, worlds
-and grids are shifted by the scenario's target.
+caller provides.  :func:`write_run_figures` draws what the scenario's controller family
+declares (``ControllerFamily.figures``); region maps are one grid over the controller
+protocol (:mod:`hybridnav.viz.grid`).  Coordinates are drawn in the USER frame:
+target-frame states, worlds and grids are shifted by the scenario's target.
 """
 
+from ._figure import new_figure
 from .animation import animate_run, frame_times
-from .figures import new_figure, region_obstacle, write_run_figures, write_run_figures_3d
+from .figures import region_obstacle, write_run_figures, write_run_figures_3d
 from .html3d import plotly_available, trajectory_figure_3d, write_trajectory_html
 from .regions import RegionGrid, plot_region_map, region_grid, region_window
 from .snapshot import (

@@ -226,6 +226,56 @@ def plot_jump_markers(
     return out[0], out[1]
 
 
+def fill_obstacle(ax: Axes, geom: Any, offset: FloatArray, **kwargs: Any) -> PathPatch | None:
+    """An obstacle filled and outlined in :data:`style.OBSTACLE_FACE` / ``OBSTACLE_EDGE``."""
+    opts: dict[str, Any] = {
+        "facecolor": style.OBSTACLE_FACE,
+        "edgecolor": style.OBSTACLE_EDGE,
+        "linewidth": 0.8,
+        "zorder": 1.0,
+        **kwargs,
+    }
+    return fill_geometry(ax, geom, offset, **opts)
+
+
+def fill_modified(ax: Axes, geom: Any, offset: FloatArray, **kwargs: Any) -> PathPatch | None:
+    """What the reshaping M(O_W, α) added, hatched in :data:`style.MODIFIED_FACE`."""
+    opts: dict[str, Any] = {
+        "facecolor": style.MODIFIED_FACE,
+        "edgecolor": style.MODIFIED_HATCH_COLOR,
+        "hatch": style.MODIFIED_HATCH,
+        "linewidth": 0.0,
+        "zorder": 0.9,
+        **kwargs,
+    }
+    return fill_geometry(ax, geom, offset, **opts)
+
+
+def outline_workspace(
+    ax: Axes, ws_geom: Any, offset: FloatArray, **kwargs: Any
+) -> LineCollection | None:
+    """The workspace's boundary ∂W in :data:`style.WORKSPACE_EDGE`."""
+    opts: dict[str, Any] = {"colors": style.WORKSPACE_EDGE, "linewidths": 1.5, "zorder": 1.6}
+    return outline_geometry(ax, ws_geom, offset, **{**opts, **kwargs})
+
+
+def plot_target(ax: Axes, offset: FloatArray, **kwargs: Any) -> Any:
+    """The target (the target frame's origin, at ``offset`` in the user frame): a red dot."""
+    (line,) = ax.plot(
+        [float(offset[0])],
+        [float(offset[1])],
+        linestyle="none",
+        marker="o",
+        markersize=7,
+        markerfacecolor=style.TARGET_COLOR,
+        markeredgecolor="black",
+        markeredgewidth=0.6,
+        zorder=5.0,
+        **kwargs,
+    )
+    return line
+
+
 def dilation(shape: Any, r: float) -> Any:
     """D_r(O) as shapely geometry; r = 0 gives the shape itself."""
     if r <= 0.0:

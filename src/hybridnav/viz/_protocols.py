@@ -1,21 +1,20 @@
 """What the figures need from the core, stated structurally.
 
-The plotting code only reads a few attributes of worlds, parameters, runs and
-controllers.  Stating them as protocols keeps :mod:`hybridnav.viz` importable and
-type-checkable on its own (it is an adapter on top of the core, ARCHITECTURE.md idea 3)
-and lets tests hand it small hand-made objects.
+The plotting code only reads a few attributes of worlds, parameters and runs; stating
+them as protocols keeps :mod:`hybridnav.viz` type-checkable on its own and lets tests
+hand it small hand-made objects.  Controllers are read through the controller protocol
+itself, :class:`hybridnav.control.base.HybridController` (and perceptions through
+:class:`~hybridnav.control.base.Observer`): no second declaration here.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, Protocol
 
-import numpy as np
-from numpy.typing import NDArray
-
+from hybridnav.control.base import LayeredParams
 from hybridnav.hybrid.arc import HybridArc
-from hybridnav.perception.base import Observation
 
 
 class ShapeLike(Protocol):
@@ -52,40 +51,35 @@ class WorldLike(Protocol):
     def workspace(self) -> WorkspaceLike | None: ...
 
 
-class ParamsLike(Protocol):
-    """The chapter-3 controller parameters (``Convex2DParams``) the figures use."""
+PathParamsLike = LayeredParams
+"""What paths and distance plots read of any controller's parameters: r, rs, ra and γ."""
+
+
+@dataclass(frozen=True)
+class RaLayer:
+    """The :data:`PathParamsLike` of a controller drawn without a band: r and ra = r + rs
+    (γ = 0), for the figures of a baseline or of a family that declares no figures; draw
+    them with ``layers=("ra",)``."""
+
+    r: float
+    ra: float
+    gamma: float = 0.0
 
     @property
-    def r(self) -> float: ...
+    def rs(self) -> float:
+        """rs = ra − r."""
+        return self.ra - self.r
 
-    @property
-    def rs(self) -> float: ...
 
-    @property
-    def gamma(self) -> float: ...
+class ParamsLike(LayeredParams, Protocol):
+    """The chapter-3 controller parameters (``Convex2DParams``) the figures use: the
+    layers plus the landing and avoidance widths γs, γa."""
 
     @property
     def gamma_s(self) -> float: ...
 
     @property
     def gamma_a(self) -> float: ...
-
-    @property
-    def ra(self) -> float: ...
-
-
-class PathParamsLike(Protocol):
-    """What paths and distance plots read of any controller's parameters: r, ra and γ
-    (``Convex2DParams``, ``Nonconvex2DParams``, …)."""
-
-    @property
-    def r(self) -> float: ...
-
-    @property
-    def ra(self) -> float: ...
-
-    @property
-    def gamma(self) -> float: ...
 
 
 class RunLike(Protocol):
@@ -96,21 +90,3 @@ class RunLike(Protocol):
 
     @property
     def status(self) -> str: ...
-
-
-class ControllerLike(Protocol):
-    """The set-membership questions of ``HybridConvex2D`` the region maps ask."""
-
-    def region(self, x: NDArray[np.float64], obs: Observation) -> str: ...
-
-    def extended_front(self, x: NDArray[np.float64], obs: Observation) -> bool: ...
-
-    def in_flow_set(self, x: NDArray[np.float64], q: Any, obs: Observation) -> bool: ...
-
-    def in_jump_set(self, x: NDArray[np.float64], q: Any, obs: Observation) -> bool: ...
-
-
-class PerceptionLike(Protocol):
-    """Anything answering :class:`~hybridnav.perception.base.Observation` questions."""
-
-    def observe(self, x: NDArray[np.float64]) -> Observation: ...

@@ -25,7 +25,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
 from . import _draw, style
-from .figures import new_figure, save
+from ._figure import figure_paths, new_figure, save, scenario_family
 
 __all__ = [
     "BASELINE_COLOR",
@@ -60,8 +60,6 @@ CONTROLLER_LABELS: dict[str, str] = {
     "hybrid_nonconvex_2d": "hybrid feedback (chapter 4)",
 }
 
-HYBRID_TYPES = frozenset({"hybrid_convex_2d", "hybrid_nonconvex_2d"})
-
 Pair = tuple[Any, Any]
 """(scenario, result): a :class:`~hybridnav.scenario.Scenario` and its runs."""
 
@@ -71,8 +69,13 @@ def _label(scenario: Any) -> str:
     return CONTROLLER_LABELS.get(ctype, ctype)
 
 
-def _is_hybrid(scenario: Any) -> bool:
-    return str(getattr(scenario, "controller_type", "")) in HYBRID_TYPES
+def _is_hybrid(scenario: Any, result: Any) -> bool:
+    """Whether the pair's controller switches modes (more than one of the protocol's
+    ``modes``): its paths are drawn in the mode colours, a baseline's in one colour."""
+    if not result.runs:
+        return False
+    controller = scenario_family(scenario).make_controller(result.runs[0].params)
+    return len(controller.modes) > 1
 
 
 def _ra(scenario: Any, result: Any) -> float:
@@ -112,9 +115,7 @@ def draw_world(
     off = _draw.as_offset(target)
     ws = world.workspace
     if ws is not None:
-        _draw.outline_geometry(
-            ax, ws.to_shapely(), off, colors=style.WORKSPACE_EDGE, linewidths=1.5, zorder=1.6
-        )
+        _draw.outline_workspace(ax, ws.to_shapely(), off)
     if workspace_disk is not None:
         (cx, cy), r0 = workspace_disk
         ax.add_patch(
@@ -124,15 +125,7 @@ def draw_world(
         )
     for i, obstacle in enumerate(world.obstacles):
         geom = obstacle.to_shapely()
-        _draw.fill_geometry(
-            ax,
-            geom,
-            off,
-            facecolor=style.OBSTACLE_FACE,
-            edgecolor=style.OBSTACLE_EDGE,
-            linewidth=0.8,
-            zorder=1.0,
-        )
+        _draw.fill_obstacle(ax, geom, off)
         if ra > 0.0:
             _draw.outline_geometry(
                 ax,
@@ -145,17 +138,7 @@ def draw_world(
             )
         if label_obstacles:
             _draw.label_obstacle(ax, geom, i, off, fontsize=8)
-    ax.plot(
-        [off[0]],
-        [off[1]],
-        linestyle="none",
-        marker="o",
-        markersize=7,
-        markerfacecolor=style.TARGET_COLOR,
-        markeredgecolor="black",
-        markeredgewidth=0.6,
-        zorder=5.0,
-    )
+    _draw.plot_target(ax, off)
 
 
 def draw_paths(
@@ -379,15 +362,16 @@ def _panel(
     disk = _workspace_disk(scenario)
     ra = _ra(scenario, result)
     draw_world(ax, scenario.world, scenario.target, ra, workspace_disk=disk)
-    draw_paths(ax, runs, scenario.target, color=None if _is_hybrid(scenario) else BASELINE_COLOR)
+    hybrid = _is_hybrid(scenario, result)
+    draw_paths(ax, runs, scenario.target, color=None if hybrid else BASELINE_COLOR)
     shown = list(runs)
     if overlay is not None:
-        osc, _ = overlay
+        osc, ores = overlay
         draw_paths(
             ax,
             overlay_runs,
             osc.target,
-            color=None if _is_hybrid(osc) else BASELINE_COLOR,
+            color=None if _is_hybrid(osc, ores) else BASELINE_COLOR,
             linewidth=1.3,
             linestyle=(0, (4, 2)),  # type: ignore[arg-type]
             zorder=1.9,
@@ -494,7 +478,8 @@ def navigation_function_figure(
     for k, pair in enumerate(panels):
         sc, res = pair
         kappa = getattr(res.runs[0].params, "kappa", None) if res.runs else None
-        what = _label(sc) + (f", κ = {kappa:g}" if kappa is not None and not _is_hybrid(sc) else "")
+        gain = kappa is not None and not _is_hybrid(sc, res)
+        what = _label(sc) + (f", κ = {kappa:g}" if gain else "")
         _panel(
             axs[0, k],
             pair,
@@ -528,7 +513,7 @@ def navigation_function_figure(
                     _ghost_circle(ax, view_disk)
     handles = _legend_handles(
         baseline=CONTROLLER_LABELS["navigation_function"],
-        hybrid=any(_is_hybrid(p[0]) for p in panels),
+        hybrid=any(_is_hybrid(*p) for p in panels),
         statuses=statuses,
     )
     if view_disk is not None and any(_workspace_disk(p[0]) is None for p in panels):
@@ -606,20 +591,21 @@ def hyperplane_figure(sh: Pair, hybrid: Pair, path: Path, title: str) -> Path:
     return save(fig, path, tight=True)
 
 
-def write_baseline_figures(scenario: Any, result: Any, out_dir: Path) -> list[Path]:
+def write_baseline_figures(
+    scenario: Any, result: Any, out_dir: Path, *, resolution: int | None = None
+) -> list[Path]:
     """``hybridnav run --out`` for a baseline: ``{name}-trajectory.png`` (the paths) and
-    ``{name}-norm.png`` (‖x(t)‖); a baseline has no regions or layers to draw."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    name = str(scenario.name).replace("/", "_").replace("\\", "_").strip() or "scenario"
-    traj = out / f"{name}-trajectory.png"
+    ``{name}-norm.png`` (‖x(t)‖); a baseline has no regions or layers to draw
+    (``resolution`` is unused)."""
+    paths = figure_paths(scenario, out_dir, ("trajectory", "norm"))
+    traj = paths["trajectory"]
     fig = new_figure(7.5, 6.8)
     ax = fig.add_subplot()
     _panel(ax, (scenario, result), result.runs, f"{scenario.name}: {_label(scenario)}")
     handles = _legend_handles(baseline=_label(scenario), statuses=_statuses(result))
     _draw.place_legend(ax, handles, "below")
     save(fig, traj, tight=True)
-    norm = out / f"{name}-norm.png"
+    norm = paths["norm"]
     fig = new_figure(8.0, 4.6)
     ax = fig.add_subplot()
     for run in result.runs:

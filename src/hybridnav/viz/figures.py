@@ -1,52 +1,111 @@
 """The standard set of figures of one scenario's runs, written as PNG files.
 
-Figures are built with :class:`matplotlib.figure.Figure` directly (no pyplot): no global
-state, nothing to close, and the Agg canvas is attached explicitly, so this works
-whatever backend the caller has selected.
+:func:`write_run_figures` draws what the scenario's controller family declares
+(``ControllerFamily.figures``, a ``"module:function"`` reference): chapter 3's paths,
+distances, norms and region map (:func:`write_run_figures_convex2d`), chapter 4's
+(:func:`~hybridnav.viz.nonconvex.write_run_figures_nonconvex`), chapter 5's 3D set
+(:func:`write_run_figures_3d`), the baselines'
+(:func:`~hybridnav.viz.comparison.write_baseline_figures`), or — for a family that
+declares none, such as a plug-in — the figures every family has
+(:func:`write_common_figures`).  Every writer has one signature,
+``(scenario, result, out_dir, *, resolution=None) -> list[Path]``.
+
+Figures are built with :class:`matplotlib.figure.Figure` directly (no pyplot; see
+:mod:`hybridnav.viz._figure`), so this works whatever backend the caller has selected.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+
+from hybridnav.control.base import HybridController, Observer
+from hybridnav.control.convex2d import HybridConvex2D
+from hybridnav.control.registry import load_reference
+from hybridnav.perception.base import Observation, Perception2D
 
 from . import _draw
-from ._protocols import ControllerLike, PerceptionLike, WorldLike
+from ._figure import (
+    COMMON_KINDS,
+    DPI,
+    FIGURE_KINDS,
+    FIGURE_KINDS_3D,
+    figure_paths,
+    new_figure,
+    region_panels,
+    save,
+    scenario_family,
+    trajectory_size,
+)
+from ._protocols import RaLayer, WorldLike
 from .html3d import write_trajectory_html
 from .regions import DEFAULT_RESOLUTION, plot_region_map, region_window
 from .style import jump_legend_handles
 from .timeseries import plot_distance, plot_norm
-from .trajectory import plot_trajectories, trajectory_limits
+from .trajectory import plot_trajectories
 from .trajectory3d import mode_legend_handles_3d, norm_rise, plot_trajectories_3d
+
+__all__ = [
+    "DPI",
+    "FIGURE_KINDS",
+    "FIGURE_KINDS_3D",
+    "FigureWriter",
+    "new_figure",
+    "region_obstacle",
+    "save",
+    "write_common_figures",
+    "write_run_figures",
+    "write_run_figures_3d",
+    "write_run_figures_convex2d",
+]
 
 log = logging.getLogger(__name__)
 
-DPI = 150
-FIGURE_KINDS: tuple[str, ...] = ("trajectory", "distance", "norm", "regions")
-FIGURE_KINDS_3D: tuple[str, ...] = ("trajectory", "distance", "norm")
-"""The PNGs of a 3D scenario; ``{name}-trajectory.html`` follows when plotly is there."""
+FigureWriter = Callable[..., list[Path]]
+"""``(scenario, result, out_dir, *, resolution=None) -> list[Path]``: what a family's
+``figures`` reference names (chapter 3's and 4's also take ``controller=`` and
+``perception=``)."""
 
 
-def new_figure(width: float, height: float) -> Figure:
-    """A Figure with constrained layout and an Agg canvas attached."""
-    fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
+def write_run_figures(
+    scenario: Any,
+    result: Any,
+    out_dir: Path,
+    *,
+    controller: HybridController[Any, Observation] | None = None,
+    perception: Observer[Observation] | None = None,
+    resolution: int | None = None,
+) -> list[Path]:
+    """Write the figures of a scenario's runs into ``out_dir``; returns their paths.
 
+    The writer is the one the family of ``scenario.controller_type`` declares
+    (``ControllerFamily.figures``; :func:`write_common_figures` when it declares none),
+    called with ``resolution`` (the region map's grid cells along its longer side;
+    None: the writer's default).  ``controller`` / ``perception`` replace those a
+    region map is classified with, and are passed only when given (a writer without a
+    region map refuses them).  ``scenario`` supplies ``name``, ``controller_type``,
+    ``target`` (user frame) and ``world`` (target frame), ``result.runs`` the runs.
 
-def save(fig: Figure, path: Path, dpi: int = DPI, tight: bool = False) -> Path:
-    """Write a figure as PNG through its Agg canvas (``tight``: trim the white margins)."""
-    if tight:
-        fig.savefig(path, dpi=dpi, format="png", bbox_inches="tight", pad_inches=0.08)
-    else:
-        fig.savefig(path, dpi=dpi, format="png")
-    return path
+    Raises TypeError for a ``scenario`` without ``controller_type`` (a caller without a
+    scenario builds one, or calls a writer directly) and ValueError for a result
+    without runs.
+    """
+    fam = scenario_family(scenario)
+    if not list(result.runs):
+        raise ValueError("write_run_figures: the result has no runs")
+    overrides: dict[str, Any] = {}
+    if controller is not None:
+        overrides["controller"] = controller
+    if perception is not None:
+        overrides["perception"] = perception
+    writer: FigureWriter = (
+        write_common_figures if fam.figures is None else load_reference(fam.figures)
+    )
+    return writer(scenario, result, out_dir, resolution=resolution, **overrides)
 
 
 def region_obstacle(world: WorldLike, runs: Sequence[Any]) -> int:
@@ -79,165 +138,156 @@ def _nearest_obstacle(world: WorldLike, x: np.ndarray) -> int:
     return int(np.argmin(d))
 
 
-def _safe_name(name: str) -> str:
-    return name.replace("/", "_").replace("\\", "_").strip() or "scenario"
+def _runs(result: Any) -> list[Any]:
+    runs = list(result.runs)
+    if not runs:
+        raise ValueError("write_run_figures: the result has no runs")
+    return runs
 
 
-def _trajectory_size(
-    world: WorldLike, runs: Sequence[Any], params: Any, target: Any
-) -> tuple[float, float]:
-    """A figure size whose axes match the plotted region's aspect (legend below or right)."""
-    x0, x1, y0, y1 = trajectory_limits(world, runs, params, target)
-    aspect = (y1 - y0) / max(x1 - x0, 1e-12)
-    if aspect < 1 / 1.3:  # wide: legend below
-        width = 9.0
-        height = min(max(width * aspect + 2.2, 3.5), 10.0)
-    else:  # tall or square: legend right
-        height = 6.5
-        width = min(max(height / aspect + 3.2, 6.0), 12.0)
-    return width, height
+def _target(scenario: Any) -> tuple[float, ...]:
+    return tuple(float(v) for v in scenario.target)
 
 
-def write_run_figures(
+def _paths_figure(
+    scenario: Any, runs: Sequence[Any], params: Any, path: Path, layers: Sequence[str]
+) -> None:
+    """``{name}-trajectory.png``: the paths coloured by mode over the world."""
+    target = _target(scenario)
+    w, h = trajectory_size(scenario.world, runs, params, target)
+    fig = new_figure(w, h)
+    ax = fig.add_subplot()
+    plot_trajectories(ax, scenario.world, runs, params, target, layers=layers)
+    ax.set_title(f"{scenario.name}: paths coloured by mode", fontsize=11)
+    save(fig, path, tight=True)
+
+
+def _distance_figure(
+    scenario: Any, runs: Sequence[Any], params: Any, path: Path, levels: Sequence[str]
+) -> None:
+    """``{name}-distance.png``: d(x, O_W) against t with the layers' levels."""
+    fig = new_figure(8.0, 4.6)
+    ax = fig.add_subplot()
+    plot_distance(ax, runs, params, levels=levels)
+    ax.set_title(f"{scenario.name}: distance to the obstacles", fontsize=11)
+    save(fig, path)
+
+
+def _norm_figure(scenario: Any, runs: Sequence[Any], path: Path) -> None:
+    """``{name}-norm.png``: ‖x‖ against t (log axis)."""
+    fig = new_figure(8.0, 4.6)
+    ax = fig.add_subplot()
+    plot_norm(ax, runs)
+    ax.set_title(f"{scenario.name}: distance to the target", fontsize=11)
+    save(fig, path)
+
+
+def write_run_figures_convex2d(
     scenario: Any,
     result: Any,
     out_dir: Path,
     *,
-    controller: ControllerLike | None = None,
-    perception: PerceptionLike | None = None,
-    resolution: int = DEFAULT_RESOLUTION,
+    resolution: int | None = None,
+    controller: HybridConvex2D | None = None,
+    perception: Observer[Observation] | None = None,
 ) -> list[Path]:
-    """Write ``{name}-trajectory.png``, ``-distance.png``, ``-norm.png``, ``-regions.png``.
+    """``{name}-trajectory.png``, ``-distance.png``, ``-norm.png``, ``-regions.png`` of a
+    chapter-3 scenario (Figs. 3.6–3.9 and the regions and sets of Figs. 3.2–3.3).
 
-    ``scenario`` supplies ``name``, ``target`` (user frame) and ``world`` (target frame);
-    ``result.runs`` the runs, whose first run's ``params`` draw the layers.  The region
-    map is around the obstacle of the first jump into avoidance (obstacle 0 if none),
-    classified by ``controller`` / ``perception`` — by default
-    ``HybridConvex2D(result.runs[0].params)`` and ``MapPerception(scenario.world)``.
-    Creates ``out_dir``; returns the four paths in that order.
-
-    A 3D scenario (``scenario.dimension == 3``, or its world's) writes the figures of
-    :func:`write_run_figures_3d` instead (``controller``, ``perception`` and
-    ``resolution`` are then unused).  Runs of the chapter-4 controller (their params
-    are ``Nonconvex2DParams``) write the figures of
-    :func:`~hybridnav.viz.nonconvex.write_run_figures_nonconvex` — the modified
-    obstacles, numbered hit points, the regions of Fig. 4.8 and sets of Fig. 4.11
-    (``controller`` and ``perception`` are then unused).
+    The first run's ``params`` draw the layers.  The region map is around the obstacle
+    of the first jump into avoidance (obstacle 0 if none), ``resolution`` cells along
+    its longer side (None: :data:`~hybridnav.viz.regions.DEFAULT_RESOLUTION`),
+    classified by ``controller`` reading ``perception`` — by default the scenario's
+    family's controller for those parameters and its map perception — with the
+    controller's ``extended_front`` (ER_f (3.18)) outlined.  Creates ``out_dir``;
+    returns the four paths in that order.
     """
-    runs = list(result.runs)
-    if not runs:
-        raise ValueError("write_run_figures: the result has no runs")
-    if scenario_dimension(scenario) == 3:
-        return write_run_figures_3d(scenario, result, out_dir)
-    from .nonconvex import is_nonconvex_params, write_run_figures_nonconvex
-
-    if is_nonconvex_params(runs[0].params):
-        # the chapter-4 map picks its resolution from the band width unless told
-        res = None if resolution == DEFAULT_RESOLUTION else resolution
-        return write_run_figures_nonconvex(scenario, result, out_dir, resolution=res)
-    if not hasattr(runs[0].params, "gamma"):  # a SPEC §4 baseline: no layers, no regions
-        from .comparison import write_baseline_figures
-
-        return write_baseline_figures(scenario, result, out_dir)
+    runs = _runs(result)
     world: WorldLike = scenario.world
     params = runs[0].params
-    target = tuple(float(v) for v in scenario.target)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    prefix = _safe_name(str(scenario.name))
-    paths = {kind: out / f"{prefix}-{kind}.png" for kind in FIGURE_KINDS}
+    target = _target(scenario)
+    paths = figure_paths(scenario, out_dir, FIGURE_KINDS)
     title = str(scenario.name)
+    _paths_figure(scenario, runs, params, paths["trajectory"], ("ra", "ra+gamma"))
+    _distance_figure(scenario, runs, params, paths["distance"], ("ra", "ra+gamma"))
+    _norm_figure(scenario, runs, paths["norm"])
 
-    w, h = _trajectory_size(world, runs, params, target)
-    fig = new_figure(w, h)
-    ax = fig.add_subplot()
-    plot_trajectories(ax, world, runs, params, target)
-    ax.set_title(f"{title}: paths coloured by mode", fontsize=11)
-    save(fig, paths["trajectory"], tight=True)
-
-    fig = new_figure(8.0, 4.6)
-    ax = fig.add_subplot()
-    plot_distance(ax, runs, params)
-    ax.set_title(f"{title}: distance to the obstacles", fontsize=11)
-    save(fig, paths["distance"])
-
-    fig = new_figure(8.0, 4.6)
-    ax = fig.add_subplot()
-    plot_norm(ax, runs)
-    ax.set_title(f"{title}: distance to the target", fontsize=11)
-    save(fig, paths["norm"])
-
-    if controller is None:
-        from hybridnav.control.convex2d import HybridConvex2D
-
-        controller = HybridConvex2D(params)
-    if perception is None:
-        from hybridnav.perception.map2d import MapPerception
-
-        perception = MapPerception(scenario.world)
-    k = region_obstacle(world, runs) if world.obstacles else 0
-    if world.obstacles:
-        x0, y0, x1, y1 = region_window(world, params, k)
-        aspect = min(max((y1 - y0) / max(x1 - x0, 1e-12), 0.4), 2.5)
-        # panel decorations: ~0.9 in (title, x label) high, ~0.7 in (y label) wide;
-        # suptitle and the two legends below: ~1.3 in
-        if aspect > 1.3:  # tall window: one row of four panels
-            pw = min(3.4, 5.5 / aspect)
-            fig = new_figure(4 * (pw + 0.7) + 0.2, pw * aspect + 0.9 + 1.3)
-            axs = fig.subplots(1, 4)
-        else:
-            pw = 4.8 if aspect < 0.8 else 4.4
-            fig = new_figure(2 * (pw + 0.7) + 0.2, 2 * (pw * aspect + 0.9) + 1.3)
-            axs = fig.subplots(2, 2)
-        grid = plot_region_map(
-            list(axs.flat),
-            world,
-            params,
-            k,
-            controller,
-            perception,
-            resolution,
-            target,
-            legend="figure",
-        )
-        log.debug("region map of obstacle %d: %.2f s", k, grid.seconds)
-        fig.suptitle(f"{title}: regions and flow/jump sets around obstacle {k + 1}", fontsize=12)
-    else:
+    if not world.obstacles:
         fig = new_figure(6.0, 4.0)
         ax = fig.add_subplot()
         ax.set_axis_off()
         ax.text(0.5, 0.5, "no obstacles: no region map", ha="center", va="center")
+        save(fig, paths["regions"], tight=True)
+        return [paths[kind] for kind in FIGURE_KINDS]
+    if controller is None or perception is None:
+        from hybridnav.assembly import map_perception
+
+        fam = scenario_family(scenario)
+        controller = fam.make_controller(params) if controller is None else controller
+        if perception is None:  # a 2D family's map answers with 2D observations
+            perception = cast(Perception2D, map_perception(fam, scenario.world, params))
+    k = region_obstacle(world, runs)
+    fig, axs = region_panels(region_window(world, params, k), legend_height=1.3)
+    grid = plot_region_map(
+        axs,
+        world,
+        params,
+        k,
+        controller,
+        perception,
+        DEFAULT_RESOLUTION if resolution is None else resolution,
+        target,
+        extended_front=controller.extended_front,
+        legend="figure",
+    )
+    log.debug("region map of obstacle %d: %.2f s", k, grid.seconds)
+    fig.suptitle(f"{title}: regions and flow/jump sets around obstacle {k + 1}", fontsize=12)
     save(fig, paths["regions"], tight=True)
     return [paths[kind] for kind in FIGURE_KINDS]
 
 
-def scenario_dimension(scenario: Any) -> int:
-    """2 or 3: ``scenario.dimension``, else its world's ``dimension``, else 2."""
-    dim = getattr(scenario, "dimension", None)
-    if dim is None:
-        dim = getattr(getattr(scenario, "world", None), "dimension", None)
-    return int(dim) if dim is not None else 2
+def write_common_figures(
+    scenario: Any, result: Any, out_dir: Path, *, resolution: int | None = None
+) -> list[Path]:
+    """The figures every family has, for one that declares none (a plug-in): in 2D
+    ``{name}-trajectory.png``, ``-distance.png`` and ``-norm.png``; in 3D (the family's
+    dimension) those of :func:`write_run_figures_3d`.  The layer drawn is ∂D_ra, with
+    r and rs of the scenario (``radius``, ``safety_margin``).  ``resolution`` is
+    unused (no region map).  Returns the paths written."""
+    runs = _runs(result)
+    r = float(scenario.radius)
+    layers = RaLayer(r=r, ra=r + float(scenario.safety_margin))
+    if scenario_family(scenario).dimension == 3:
+        return _figures_3d(scenario, runs, out_dir, layers, ("ra",))
+    paths = figure_paths(scenario, out_dir, COMMON_KINDS)
+    _paths_figure(scenario, runs, layers, paths["trajectory"], ("ra",))
+    _distance_figure(scenario, runs, layers, paths["distance"], ("ra",))
+    _norm_figure(scenario, runs, paths["norm"])
+    return [paths[kind] for kind in COMMON_KINDS]
 
 
-def write_run_figures_3d(scenario: Any, result: Any, out_dir: Path) -> list[Path]:
+def write_run_figures_3d(
+    scenario: Any, result: Any, out_dir: Path, *, resolution: int | None = None
+) -> list[Path]:
     """The figures of a 3D scenario (chapter 5): paths, distances and norms, and HTML.
 
     Writes ``{name}-trajectory.png`` (the 3D paths through the obstacles, Figs. 5.3, 5.4,
     5.6), ``-distance.png`` (d(x, O_W) with ra and ra + γ, Figs. 5.5, 5.7 left),
     ``-norm.png`` (‖x‖ on a linear axis, Fig. 5.7 right) and, when plotly is installed,
     ``-trajectory.html`` (an interactive, self-contained view; otherwise a warning is
-    logged).  Returns the paths written, in that order.
+    logged).  ``resolution`` is unused (no region map in 3D).  Returns the paths
+    written, in that order.
     """
-    runs = list(result.runs)
-    if not runs:
-        raise ValueError("write_run_figures: the result has no runs")
+    runs = _runs(result)
+    return _figures_3d(scenario, runs, out_dir, runs[0].params, ("ra", "ra+gamma"))
+
+
+def _figures_3d(
+    scenario: Any, runs: Sequence[Any], out_dir: Path, params: Any, levels: Sequence[str]
+) -> list[Path]:
     world = scenario.world
-    params = runs[0].params
-    target = tuple(float(v) for v in scenario.target)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    prefix = _safe_name(str(scenario.name))
-    paths = {kind: out / f"{prefix}-{kind}.png" for kind in FIGURE_KINDS_3D}
+    target = _target(scenario)
+    paths = figure_paths(scenario, out_dir, FIGURE_KINDS_3D)
     title = str(scenario.name)
     controller = str(getattr(scenario, "controller_type", ""))
 
@@ -256,7 +306,7 @@ def write_run_figures_3d(scenario: Any, result: Any, out_dir: Path) -> list[Path
 
     fig = new_figure(8.0, 4.6)
     ax = fig.add_subplot()
-    series = plot_distance(ax, runs, params, legend=None)
+    series = plot_distance(ax, runs, params, legend=None, levels=levels)
     legend_below(ax, series, list(series.levels.values()))
     ax.set_title(f"{title}: distance of the centre to the obstacles", fontsize=11)
     save(fig, paths["distance"])
@@ -283,7 +333,7 @@ def write_run_figures_3d(scenario: Any, result: Any, out_dir: Path) -> list[Path
         runs,
         params,
         target,
-        out / f"{prefix}-trajectory.html",
+        Path(out_dir) / f"{paths['trajectory'].stem}.html",
         title=f"{title}: paths coloured by mode",
     )
     if html is not None:

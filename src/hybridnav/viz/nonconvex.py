@@ -24,245 +24,69 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
 from matplotlib.text import Annotation
 from numpy.typing import NDArray
 
-from . import _draw, style
+from hybridnav.control.base import HybridController, Observer
+from hybridnav.perception.base import Observation
+
+from . import _draw, _figure, style
+from ._figure import FIGURE_KINDS, figure_paths, new_figure, save
+from .modified import (
+    FloatArray,
+    HitPoint,
+    ModifiedWorldArtists,
+    PointLike,
+    hit_points,
+    layer_radii,
+    modified_legend_handles,
+    modified_perception,
+    plot_modified_world,
+    reshaped_of,
+)
+from .regions_nonconvex import (
+    auto_resolution,
+    plot_nonconvex_region_map,
+    region_focus,
+    region_window,
+)
+from .style import MODIFIED_EDGE, MODIFIED_FACE, MODIFIED_HATCH, MODIFIED_HATCH_COLOR
 from .timeseries import SeriesArtists, plot_distance, plot_norm
 from .trajectory import TrajectoryArtists, plot_trajectories
 
 if TYPE_CHECKING:
     from hybridnav.control.nonconvex2d import Nonconvex2DParams
     from hybridnav.geometry.reshaping import ReshapedWorld
-    from hybridnav.perception.reshaped2d import ReshapedMapPerception
+
+__all__ = [
+    "HIT_COLOR",
+    "MODIFIED_DISTANCE_COLOR",
+    "MODIFIED_EDGE",
+    "MODIFIED_FACE",
+    "MODIFIED_HATCH",
+    "MODIFIED_HATCH_COLOR",
+    "FloatArray",
+    "HitPoint",
+    "ModifiedWorldArtists",
+    "NonconvexTrajectoryArtists",
+    "PointLike",
+    "hit_points",
+    "label_hits_on_norm",
+    "layer_radii",
+    "modified_distance",
+    "modified_legend_handles",
+    "modified_perception",
+    "plot_distance_nonconvex",
+    "plot_modified_world",
+    "plot_trajectories_nonconvex",
+    "reshaped_of",
+    "write_run_figures_nonconvex",
+]
 
 log = logging.getLogger(__name__)
 
-MODIFIED_FACE = "#ebe6f3"
-"""Fill of the part of O^M_W the reshaping added to the true obstacles."""
-MODIFIED_EDGE = "#6a51a3"
-"""Outline ∂O^M_W of the modified obstacles."""
-MODIFIED_HATCH = "///"
-MODIFIED_HATCH_COLOR = "#9e8fc4"
-"""The hatch lines (matplotlib draws a patch's hatch in its edge colour)."""
 HIT_COLOR = "#000000"
 MODIFIED_DISTANCE_COLOR = "#7f7f7f"
-
-FloatArray = NDArray[np.float64]
-PointLike = Sequence[float] | NDArray[np.float64]
-"""A point or offset: a tuple or an array of coordinates."""
-
-
-def is_nonconvex_params(params: Any) -> bool:
-    """Whether a run's parameters are those of the chapter-4 controller (4.10)."""
-    from hybridnav.control.nonconvex2d import Nonconvex2DParams
-
-    return isinstance(params, Nonconvex2DParams)
-
-
-def reshaped_of(world: Any, params: Nonconvex2DParams) -> ReshapedWorld:
-    """M(O_W, α) the parameters were derived for, else computed from ``world`` and α."""
-    if params.reshaped is not None:
-        return params.reshaped
-    from hybridnav.control.nonconvex2d import reshaped_world
-
-    return reshaped_world(world, params.alpha)
-
-
-def modified_perception(reshaped: ReshapedWorld) -> ReshapedMapPerception:
-    """The map perception of the modified obstacles (O^M_0 included)."""
-    from hybridnav.perception.reshaped2d import ReshapedMapPerception
-
-    return ReshapedMapPerception(reshaped)
-
-
-# -- hit points ---------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class HitPoint:
-    """One switch into obstacle avoidance: the jump (4.27) with h ← x."""
-
-    number: int
-    """1-based order along the run (h1, h2, …)."""
-    row: int
-    """Row of the arc just before the jump."""
-    t: float
-    h: tuple[float, float]
-    """The hit point in the target frame."""
-    m: int
-    """The avoidance direction chosen (1 clockwise, −1 counter-clockwise)."""
-
-
-def hit_points(run: Any) -> list[HitPoint]:
-    """The hit points of a run in order: the jumps from m = 0 to m = ±1.
-
-    The hit point is the jump's new ``hit_point`` when the discrete state has one (it is
-    x at the jump, (4.27)), else the position of the jump.
-    """
-    arc = _draw.arc_of(run)
-    out: list[HitPoint] = []
-    for ev in arc.jumps:
-        before = int(getattr(ev.q_before, "m", 0))
-        after = int(getattr(ev.q_after, "m", 0))
-        if before != 0 or after == 0:
-            continue
-        h = getattr(ev.q_after, "hit_point", None)
-        if h is None or not np.all(np.isfinite(h)):
-            h = ev.x
-        out.append(
-            HitPoint(
-                number=len(out) + 1,
-                row=int(ev.index),
-                t=float(ev.t),
-                h=(float(h[0]), float(h[1])),
-                m=after,
-            )
-        )
-    return out
-
-
-# -- the modified world ------------------------------------------------------------------
-
-
-@dataclass
-class ModifiedWorldArtists:
-    """What :func:`plot_modified_world` added, by role."""
-
-    fills: list[Any] = field(default_factory=list)
-    """One hatched patch per modified obstacle (then the modified wall band, if any)."""
-    edges: list[Any] = field(default_factory=list)
-    """∂O^M_i, one per modified obstacle (then ∂ of the modified workspace)."""
-    layers: dict[str, list[Any]] = field(default_factory=dict)
-    """∂D_r(O^M_i) by layer key (``"ra"``, ``"ra+gamma_s"``, ``"ra+gamma"``)."""
-
-
-def layer_radii(params: Any) -> dict[str, float]:
-    """The dilation radius of each layer key of the chapter-4 figures."""
-    ra = float(params.ra)
-    return {
-        "ra": ra,
-        "ra+gamma_s": ra + float(params.gamma_s),
-        "ra+gamma": ra + float(params.gamma),
-    }
-
-
-def plot_modified_world(
-    ax: Axes,
-    world: Any,
-    reshaped: ReshapedWorld,
-    params: Any,
-    target: PointLike = (0.0, 0.0),
-    *,
-    layers: Sequence[str] = ("ra", "ra+gamma"),
-    view: Any = None,
-) -> ModifiedWorldArtists:
-    """Draw O^M_W (hatched, under the true obstacles), ∂O^M_W and its dilation outlines.
-
-    ``world`` is the true world (its workspace, if bounded, frames the band that the
-    reshaping fused with the wall); ``view`` (a shapely geometry, target frame) skips
-    modified obstacles whose D_{ra+γ} misses it.
-    """
-    off = _draw.as_offset(target)
-    radii = layer_radii(params)
-    out = ModifiedWorldArtists(layers={k: [] for k in layers})
-    reach = radii["ra+gamma"]
-    for i, ob in enumerate(reshaped.obstacles):
-        geom = ob.to_shapely()
-        if view is not None and not geom.intersects(view.buffer(reach)):
-            continue
-        patch = _draw.fill_geometry(
-            ax,
-            geom,
-            off,
-            facecolor=MODIFIED_FACE,
-            edgecolor=MODIFIED_HATCH_COLOR,
-            hatch=MODIFIED_HATCH,
-            linewidth=0.0,
-            zorder=0.9,
-        )
-        if patch is not None:
-            patch.set_gid(f"modified-{i}")
-            out.fills.append(patch)
-        edge = _draw.outline_geometry(
-            ax, geom, off, colors=MODIFIED_EDGE, linewidths=1.0, zorder=1.4
-        )
-        if edge is not None:
-            edge.set_gid(f"modified-edge-{i}")
-            out.edges.append(edge)
-        for key in layers:
-            lc = _draw.outline_geometry(
-                ax,
-                ob.dilated(radii[key]),
-                off,
-                colors=style.DILATION_COLOR,
-                zorder=1.5,
-                **_collection_style(key),
-            )
-            if lc is not None:
-                lc.set_gid(f"modified-layer-{key}-{i}")
-                out.layers[key].append(lc)
-    mws = reshaped.workspace
-    ws = getattr(world, "workspace", None)
-    if mws is not None and ws is not None:
-        band = ws.to_shapely().difference(mws.to_shapely())
-        if not band.is_empty and band.area > 1e-9:
-            patch = _draw.fill_geometry(
-                ax,
-                band,
-                off,
-                facecolor=MODIFIED_FACE,
-                edgecolor=MODIFIED_HATCH_COLOR,
-                hatch=MODIFIED_HATCH,
-                linewidth=0.0,
-                zorder=0.9,
-            )
-            if patch is not None:
-                patch.set_gid("modified-wall")
-                out.fills.append(patch)
-        edge = _draw.outline_geometry(
-            ax, mws.to_shapely(), off, colors=MODIFIED_EDGE, linewidths=1.0, zorder=1.4
-        )
-        if edge is not None:
-            edge.set_gid("modified-edge-wall")
-            out.edges.append(edge)
-        for key in layers:
-            lc = _draw.outline_geometry(
-                ax,
-                mws.inner(radii[key]),
-                off,
-                colors=style.DILATION_COLOR,
-                zorder=1.5,
-                **_collection_style(key),
-            )
-            if lc is not None:
-                lc.set_gid(f"modified-layer-{key}-wall")
-                out.layers[key].append(lc)
-    return out
-
-
-def modified_legend_handles(layers: Sequence[str] = ("ra", "ra+gamma")) -> list[Any]:
-    """Legend entries of O^M_W and of its layers (∂D_r(O^M))."""
-    labels = {
-        "ra": r"$\partial\mathcal{D}_{r_a}(\mathcal{O}^M_\mathcal{W})$",
-        "ra+gamma_s": r"$\partial\mathcal{D}_{r_a+\gamma_s}(\mathcal{O}^M_\mathcal{W})$",
-        "ra+gamma": r"$\partial\mathcal{D}_{r_a+\gamma}(\mathcal{O}^M_\mathcal{W})$",
-    }
-    handles: list[Any] = [
-        Patch(
-            facecolor=MODIFIED_FACE,
-            edgecolor=MODIFIED_HATCH_COLOR,
-            hatch=MODIFIED_HATCH,
-            linewidth=0.5,
-            label=r"added by $\mathcal{M}(\mathcal{O}_\mathcal{W}, \alpha)$",
-        ),
-    ]
-    for key in layers:
-        handles.append(
-            Line2D([], [], color=style.DILATION_COLOR, label=labels[key], **style.LAYER_STYLES[key])
-        )
-    return handles
 
 
 # -- paths ----------------------------------------------------------------------------------
@@ -487,11 +311,6 @@ def label_hits_on_norm(ax: Axes, runs: Sequence[Any]) -> list[Annotation]:
     return out
 
 
-def _collection_style(key: str) -> dict[str, Any]:
-    s = style.LAYER_STYLES[key]
-    return {"linestyles": s["linestyle"], "linewidths": s["linewidth"]}
-
-
 # -- the standard figure set ------------------------------------------------------------------
 
 
@@ -501,22 +320,17 @@ def write_run_figures_nonconvex(
     out_dir: Path,
     *,
     resolution: int | None = None,
+    controller: HybridController[Any, Observation] | None = None,
+    perception: Observer[Observation] | None = None,
 ) -> list[Path]:
     """``{name}-trajectory.png``, ``-distance.png``, ``-norm.png``, ``-regions.png`` of a
     chapter-4 scenario (Figs. 4.16, 4.17, ‖x‖, and Figs. 4.8/4.11 around the modified
     obstacle of the first hit point, with that hit point as h).  ``resolution``: grid
     cells of the region map along its longer side (None: enough for the band γ to span
-    a few cells, :func:`~hybridnav.viz.regions_nonconvex.auto_resolution`).  Returns the
-    four paths in that order."""
-    from .figures import FIGURE_KINDS, _safe_name, _trajectory_size, new_figure, save
-    from .regions_nonconvex import (
-        auto_resolution,
-        plot_nonconvex_region_map,
-        region_figure,
-        region_focus,
-        region_window,
-    )
-
+    a few cells, :func:`~hybridnav.viz.regions_nonconvex.auto_resolution`).  The map is
+    classified by ``controller`` (default: the scenario's family's, for the first run's
+    parameters) reading ``perception`` (default: the map of O^M_W).  Returns the four
+    paths in that order."""
     runs = list(result.runs)
     if not runs:
         raise ValueError("write_run_figures: the result has no runs")
@@ -524,14 +338,11 @@ def write_run_figures_nonconvex(
     params = runs[0].params
     target = tuple(float(v) for v in scenario.target)
     rw = reshaped_of(world, params)
-    perception = modified_perception(rw)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    prefix = _safe_name(str(scenario.name))
-    paths = {kind: out / f"{prefix}-{kind}.png" for kind in FIGURE_KINDS}
+    modified = modified_perception(rw)
+    paths = figure_paths(scenario, out_dir, FIGURE_KINDS)
     title = str(scenario.name)
 
-    w, h = _trajectory_size(world, runs, params, target)
+    w, h = _figure.trajectory_size(world, runs, params, target)
     fig = new_figure(w, h)
     ax = fig.add_subplot()
     plot_trajectories_nonconvex(ax, world, runs, params, target, reshaped=rw)
@@ -544,7 +355,7 @@ def write_run_figures_nonconvex(
 
     fig = new_figure(8.0, 4.8)
     ax = fig.add_subplot()
-    plot_distance_nonconvex(ax, runs, params, perception=perception)
+    plot_distance_nonconvex(ax, runs, params, perception=modified)
     ax.set_title(f"{title}: distance of the centre from the obstacles", fontsize=11)
     save(fig, paths["distance"])
 
@@ -556,10 +367,14 @@ def write_run_figures_nonconvex(
     ax.set_title(f"{title}: distance to the target", fontsize=11)
     save(fig, paths["norm"])
 
-    k, hit = region_focus(runs, perception)
+    if controller is None:
+        controller = _figure.scenario_family(scenario).make_controller(params)
+    reader = modified if perception is None else perception
+    k, hit = region_focus(runs, reader)
+    window = region_window(rw, params, k)
     if resolution is None:
-        resolution = auto_resolution(region_window(rw, params, k), params.gamma)
-    fig, axs = region_figure(rw, params, k, target)
+        resolution = auto_resolution(window, params.gamma)
+    fig, axs = _figure.region_panels(window, legend_height=1.5)
     grid = plot_nonconvex_region_map(
         axs,
         world,
@@ -567,7 +382,8 @@ def write_run_figures_nonconvex(
         params,
         k,
         hit,
-        perception=perception,
+        controller=controller,
+        perception=reader,
         resolution=resolution,
         target=target,
         legend="figure",

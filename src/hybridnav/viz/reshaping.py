@@ -30,13 +30,8 @@ from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
 from . import _draw, style
-from .nonconvex import (
-    MODIFIED_EDGE,
-    MODIFIED_FACE,
-    MODIFIED_HATCH,
-    MODIFIED_HATCH_COLOR,
-    PointLike,
-)
+from .modified import PointLike
+from .style import MODIFIED_EDGE, MODIFIED_FACE, MODIFIED_HATCH, MODIFIED_HATCH_COLOR
 
 FloatArray = NDArray[np.float64]
 
@@ -91,7 +86,7 @@ def reshaping_areas(world: Any, alpha: float, obstacle: int | None = None) -> Re
 
     w = _world_of(world, obstacle)
     orig = _obstacle_union(w)
-    rw = reshape(w, alpha)
+    rw = reshape(w.obstacles, w.workspace, alpha)
     mod = _modified_geometry(rw)
     hull = shapely.union_all([o.to_shapely().convex_hull for o in w.obstacles])
     ws = getattr(w, "workspace", None)
@@ -122,7 +117,7 @@ def plot_reshaping_comparison(
         raise ValueError(f"plot_reshaping_comparison needs 3 axes, got {len(axs)}")
     w = _world_of(world, obstacle)
     off = _draw.as_offset(target)
-    rw = reshape(w, alpha)
+    rw = reshape(w.obstacles, w.workspace, alpha)
     areas = reshaping_areas(world, alpha, obstacle)
     orig = _obstacle_union(w)
     hulls = [o.to_shapely().convex_hull for o in w.obstacles]
@@ -134,31 +129,14 @@ def plot_reshaping_comparison(
             _draw.outline_geometry(
                 ax, ws.to_shapely(), off, colors=style.WORKSPACE_EDGE, linewidths=1.2, zorder=1.6
             )
-        _draw.fill_geometry(
-            ax,
-            orig,
-            off,
-            facecolor=face,
-            edgecolor=style.OBSTACLE_EDGE,
-            linewidth=0.8,
-            zorder=1.0,
-        )
+        _draw.fill_obstacle(ax, orig, off, facecolor=face)
 
     ax0, ax1, ax2 = axs
     base(ax0, style.OBSTACLE_FACE)
     ax0.set_title(r"$\mathcal{O}_\mathcal{W}$" + f"\n{areas.original:.3g} m²", fontsize=10)
 
     mod = _modified_geometry(rw)
-    _draw.fill_geometry(
-        ax1,
-        mod,
-        off,
-        facecolor=MODIFIED_FACE,
-        edgecolor=MODIFIED_HATCH_COLOR,
-        hatch=MODIFIED_HATCH,
-        linewidth=0.0,
-        zorder=0.9,
-    )
+    _draw.fill_modified(ax1, mod, off)
     base(ax1, style.OBSTACLE_FACE)
     for ob in rw.obstacles:
         _draw.outline_geometry(
@@ -329,27 +307,10 @@ def plot_virtual_ring(
     from hybridnav.geometry.reshaping import reshape
 
     off = _draw.as_offset(target)
-    rw = reshape(world, alpha)
+    rw = reshape(world.obstacles, world.workspace, alpha)
     obstacles = _obstacle_union(world)
-    _draw.fill_geometry(
-        ax,
-        rw.closed,
-        off,
-        facecolor=MODIFIED_FACE,
-        edgecolor=MODIFIED_HATCH_COLOR,
-        hatch=MODIFIED_HATCH,
-        linewidth=0.0,
-        zorder=0.9,
-    )
-    _draw.fill_geometry(
-        ax,
-        obstacles,
-        off,
-        facecolor=style.OBSTACLE_FACE,
-        edgecolor=style.OBSTACLE_EDGE,
-        linewidth=0.8,
-        zorder=1.0,
-    )
+    _draw.fill_modified(ax, rw.closed, off)
+    _draw.fill_obstacle(ax, obstacles, off)
     boundary = shapely.union_all([ob.to_shapely().exterior for ob in rw.obstacles])
     _draw.outline_geometry(ax, boundary, off, colors=MODIFIED_EDGE, linewidths=1.6, zorder=1.7)
     _draw.outline_geometry(
@@ -472,7 +433,7 @@ def write_reshaping_figure(
     target: PointLike = (0.0, 0.0),
 ) -> Path:
     """Fig. 4.5 as a PNG (three panels side by side)."""
-    from .figures import new_figure, save
+    from ._figure import new_figure, save
 
     w = _world_of(world, obstacle)
     ws = getattr(w, "workspace", None)
@@ -499,7 +460,7 @@ def write_virtual_ring_figure(
     target: PointLike = (0.0, 0.0),
 ) -> Path:
     """Fig. 4.7 as a PNG."""
-    from .figures import new_figure, save
+    from ._figure import new_figure, save
 
     x0, y0, x1, y1 = _obstacle_union(world).buffer(2.2 * alpha).bounds
     aspect = min(max((y1 - y0) / max(x1 - x0, 1e-12), 0.4), 2.0)

@@ -35,6 +35,7 @@ from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
 from . import _draw, style
+from ._figure import new_figure, safe_name, save
 from ._protocols import ParamsLike, WorldLike
 
 log = logging.getLogger(__name__)
@@ -652,8 +653,6 @@ def snapshot_figure(
     title: str | None = None,
 ) -> tuple[Any, SnapshotArtists]:
     """A two-panel figure (Agg canvas, no pyplot) with :func:`plot_snapshot` drawn on it."""
-    from .figures import new_figure
-
     fig = new_figure(11.0, 5.4)
     axs = fig.subplots(1, 2, width_ratios=(1.0, 1.25))
     art = plot_snapshot(
@@ -730,10 +729,6 @@ def noiseless(lidar: Any) -> Any:
     return lidar
 
 
-def _safe_name(name: str) -> str:
-    return name.replace("/", "_").replace("\\", "_").strip() or "scenario"
-
-
 def write_snapshots(
     scenario: Any,
     run: Any,
@@ -762,8 +757,6 @@ def write_snapshots(
     Files: ``{prefix}-snapshot-{i}-{tag}.png`` in ``out_dir`` (created), ``prefix``
     defaulting to the scenario name; returns the paths in time order.
     """
-    from .figures import save
-
     arc = _draw.arc_of(run)
     params = run.params
     world = scenario.world
@@ -771,7 +764,7 @@ def write_snapshots(
     target = tuple(float(v) for v in scenario.target)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    name = _safe_name(str(prefix if prefix is not None else scenario.name))
+    name = safe_name(str(prefix if prefix is not None else scenario.name))
     sensor = lidar if noise else noiseless(lidar)
     rng = np.random.default_rng(seed)
     rows = snapshot_rows(arc, times)

@@ -8,6 +8,7 @@ counter-clockwise avoidance (m = −1).  Colours are from the Okabe–Ito palett
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from matplotlib.colors import to_rgba
@@ -40,6 +41,14 @@ DILATION_COLOR = "#202020"
 WORKSPACE_EDGE = "#000000"
 WORKSPACE_OUTSIDE = "#d9d9d9"
 
+MODIFIED_FACE = "#ebe6f3"
+"""Fill of the part of O^M_W the reshaping M(O_W, α) (4.4) added to the true obstacles."""
+MODIFIED_EDGE = "#6a51a3"
+"""Outline ∂O^M_W of the modified obstacles."""
+MODIFIED_HATCH = "///"
+MODIFIED_HATCH_COLOR = "#9e8fc4"
+"""The hatch lines (matplotlib draws a patch's hatch in its edge colour)."""
+
 ENTER_MARKER = "^"
 """Marker of a jump m = 0 → m ≠ 0 (entering obstacle avoidance)."""
 LEAVE_MARKER = "v"
@@ -58,8 +67,14 @@ REGION_COLORS: dict[str, str] = {
     "front": "#fb9a99",
     "side_1": "#fdd49e",
     "side_-1": "#b2df8a",
+    # chapter 4 (Fig. 4.8), in the colours of the chapter-3 regions they play the part of
+    "landing": "#fb9a99",
+    "always_exit": "#a6cee3",
+    "exit_1": "#fdd49e",
+    "exit_-1": "#b2df8a",
 }
-"""Colour of each region of Fig. 3.2 (plus the part of the plane not in W_ra)."""
+"""Colour of each region of Figs. 3.2 and 4.8 (plus the part of the plane not in W_ra):
+one palette for every controller's ``regions``."""
 
 REGION_LABELS: dict[str, str] = {
     "blocked": r"not in $\mathcal{W}_{r_a}$",
@@ -165,24 +180,28 @@ def jump_legend_handles() -> list[Line2D]:
     ]
 
 
-def region_legend_handles(keys: tuple[str, ...] | None = None) -> list[Patch]:
-    """Legend patches for the region map of Fig. 3.2."""
+def region_legend_handles(
+    keys: tuple[str, ...] | None = None, labels: Mapping[str, str] = REGION_LABELS
+) -> list[Patch]:
+    """Legend patches for a region map (Fig. 3.2 by default; ``labels`` name the regions
+    of another chapter, e.g. Fig. 4.8)."""
     names = keys if keys is not None else ("blocked", *REGION_ORDER)
     return [
-        Patch(facecolor=REGION_COLORS[k], edgecolor="0.4", linewidth=0.5, label=REGION_LABELS[k])
+        Patch(facecolor=REGION_COLORS[k], edgecolor="0.4", linewidth=0.5, label=labels[k])
         for k in names
     ]
 
 
-def set_legend_handles(m: int | None = None) -> list[Patch]:
-    """Legend patches for a flow/jump panel (Fig. 3.3); with m, the labels name F_m, J_m."""
+def set_legend_handles(m: int | None = None, blocked: str | None = None) -> list[Patch]:
+    """Legend patches for a flow/jump panel (Fig. 3.3); with m, the labels name F_m, J_m.
+    ``blocked`` labels the unclassified part (default: not in W_ra)."""
     sub = "m" if m is None else str(m)
     labels = {
         "flow": rf"flow set $\mathcal{{F}}_{{{sub}}}$ only",
         "jump": rf"jump set $\mathcal{{J}}_{{{sub}}}$ only",
         "both": rf"$\mathcal{{F}}_{{{sub}}}\cap\mathcal{{J}}_{{{sub}}}$",
         "neither": "neither",
-        "blocked": REGION_LABELS["blocked"],
+        "blocked": REGION_LABELS["blocked"] if blocked is None else blocked,
     }
     return [
         Patch(facecolor=SET_COLORS[k], edgecolor="0.4", linewidth=0.5, label=labels[k])

@@ -39,19 +39,23 @@ def plot_distance(
     *,
     ymax: float | None = None,
     legend: str | None = "below",
+    levels: Sequence[str] = ("ra", "ra+gamma"),
 ) -> SeriesArtists:
     """d(x, O_W) = clearance + r against t, with the levels ra and ra + γ (Fig. 3.9).
 
-    ``legend``: ``"below"``, ``"right"``, ``"inside"`` or None.
+    ``legend``: ``"below"``, ``"right"``, ``"inside"`` or None.  ``levels``: which of
+    ``"ra"`` and ``"ra+gamma"`` to draw (γ is read only for the second).
     ``ymax`` caps the y-axis (distances far from every obstacle can dwarf the band);
     by default it is the largest finite distance.  Infinite clearances (no obstacle) are
     not drawn.
     """
     r = float(params.r)
     ra = float(params.ra)
-    gamma = float(params.gamma)
+    level_of = {"ra": ra}
+    if "ra+gamma" in levels:
+        level_of["ra+gamma"] = ra + float(params.gamma)
     out = SeriesArtists()
-    top = ra + gamma
+    top = max(level_of[key] for key in levels) if levels else ra
     t_end = 0.0
     for k, run in enumerate(runs):
         arc = _draw.arc_of(run)
@@ -66,10 +70,13 @@ def plot_distance(
         t_end = max(t_end, float(t[-1]))
 
     trans = blended_transform_factory(ax.transAxes, ax.transData)
-    for key, level, ls, text in (
-        ("ra", ra, "-", r"$r_a = r + r_s$"),
-        ("ra+gamma", ra + gamma, "--", r"$r_a + \gamma$"),
+    for key, ls, text in (
+        ("ra", "-", r"$r_a = r + r_s$"),
+        ("ra+gamma", "--", r"$r_a + \gamma$"),
     ):
+        if key not in levels:
+            continue
+        level = level_of[key]
         line = ax.axhline(level, color="black", linestyle=ls, linewidth=1.0, zorder=1.0, gid=key)
         line.set_label(f"{text} = {level:.3g} m")
         out.levels[key] = line

@@ -101,9 +101,7 @@ def plot_trajectories(
         if patch is not None:
             patch.set_gid("workspace-outside")
             out.workspace.append(patch)
-        edge = _draw.outline_geometry(
-            ax, ws_geom, off, colors=style.WORKSPACE_EDGE, linewidths=1.5, zorder=1.6
-        )
+        edge = _draw.outline_workspace(ax, ws_geom, off)
         if edge is not None:
             edge.set_gid("workspace")
             out.workspace.append(edge)
@@ -122,15 +120,7 @@ def plot_trajectories(
 
     for i, obstacle in enumerate(world.obstacles):
         geom = obstacle.to_shapely()
-        patch = _draw.fill_geometry(
-            ax,
-            geom,
-            off,
-            facecolor=style.OBSTACLE_FACE,
-            edgecolor=style.OBSTACLE_EDGE,
-            linewidth=0.8,
-            zorder=1.0,
-        )
+        patch = _draw.fill_obstacle(ax, geom, off)
         if patch is not None:
             patch.set_gid(f"obstacle-{i}")
             out.obstacles.append(patch)
@@ -209,18 +199,7 @@ def plot_trajectories(
             zorder=4.2,
             gid="starts",
         )
-    (out.target,) = ax.plot(
-        [off[0]],
-        [off[1]],
-        linestyle="none",
-        marker="o",
-        markersize=7,
-        markerfacecolor=style.TARGET_COLOR,
-        markeredgecolor="black",
-        markeredgewidth=0.6,
-        zorder=5.0,
-        gid="target",
-    )
+    out.target = _draw.plot_target(ax, off, gid="target")
 
     x0, x1, y0, y1 = trajectory_limits(world, runs, params, target)
     ax.set_xlim(x0, x1)

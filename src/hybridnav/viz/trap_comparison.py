@@ -10,7 +10,6 @@ obstacles, hit points marked.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,19 +19,11 @@ from matplotlib.axes import Axes
 from numpy.typing import NDArray
 
 from . import _draw, style
+from ._protocols import RaLayer
 from .nonconvex import PointLike, plot_trajectories_nonconvex
 from .trajectory import REACHED, plot_trajectories, trajectory_limits
 
 Potential = Callable[[NDArray[np.float64]], float]
-
-
-@dataclass(frozen=True)
-class _DrawParams:
-    """What :func:`plot_trajectories` reads of a baseline's parameters: r and ra."""
-
-    r: float
-    ra: float
-    gamma: float = 0.0
 
 
 def _count(runs: Sequence[Any], status: str) -> int:
@@ -102,7 +93,7 @@ def plot_trap_comparison(
         raise ValueError(f"plot_trap_comparison needs 2 axes, got {len(axs)}")
     left, right = axs
     target = tuple(float(v) for v in _draw.as_offset(target))
-    draw = _DrawParams(r=float(hybrid_params.r), ra=float(hybrid_params.ra))
+    draw = RaLayer(r=float(hybrid_params.r), ra=float(hybrid_params.ra))
     plot_trajectories(left, world, baseline_runs, draw, target, legend=None, layers=("ra",))
     if potential is not None:
         xl = left.get_xlim()
@@ -138,8 +129,8 @@ def write_trap_comparison(
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    from .figures import new_figure, save
-    from .nonconvex import modified_legend_handles
+    from ._figure import new_figure, save
+    from .modified import modified_legend_handles
 
     world = scenario.world
     target = tuple(float(v) for v in scenario.target)

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hybridnav.control.baselines import MapObservation, SingleModeController, unit_normal
+from hybridnav.control.baselines.base import MapObservation, SingleModeController, unit_normal
 from hybridnav.control.common import finite_positive
 from hybridnav.errors import ParameterError
 

@@ -36,6 +36,7 @@ from hybridnav.control.baselines.apf import ArtificialPotentialField
 from hybridnav.control.baselines.navigation_function import NavigationFunction
 from hybridnav.control.baselines.separating_hyperplane import SeparatingHyperplane
 from hybridnav.control.common import finite_positive
+from hybridnav.control.family import ControllerFamily
 from hybridnav.control.keys import Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import DEFAULT_STALL_DISTANCE, SolverConfig
@@ -663,3 +664,54 @@ def nf_solver_config(params: NavigationFunctionParams, t_max: float, dt: float) 
 # the potential field and the hyperplanes share the plain settings
 apf_solver_config = _step_config
 sh_solver_config = _step_config
+
+
+APF_FAMILY = ControllerFamily(
+    name="apf",
+    dimension=2,
+    params_for_start=apf_params_for_start,
+    check_report=apf_check_report,
+    make_controller=apf_controller,
+    solver_config=apf_solver_config,
+    sampled_data_check=apf_sampled_data_check,
+    scan_perception=scan_obstacles,
+    sensing_check=apf_sensing_check,
+    map_perception=map_obstacles,
+    keys=APF,
+    summary="baseline: Khatib's artificial potential field (SPEC §4)",
+    figures="hybridnav.viz.comparison:write_baseline_figures",
+)
+"""``controller.type: apf`` (entry point ``hybridnav.controllers``)."""
+
+NAVIGATION_FUNCTION_FAMILY = ControllerFamily(
+    name="navigation_function",
+    dimension=2,
+    params_for_start=nf_params_for_start,
+    check_report=nf_check_report,
+    make_controller=nf_controller,
+    solver_config=nf_solver_config,
+    sampled_data_check=nf_sampled_data_check,
+    sensing_check=nf_sensing_check,
+    map_perception=no_observation,
+    keys=NAVIGATION_FUNCTION,
+    summary="baseline: the Koditschek–Rimon navigation function (1.1) (SPEC §4)",
+    figures="hybridnav.viz.comparison:write_baseline_figures",
+)
+"""``controller.type: navigation_function`` (entry point ``hybridnav.controllers``)."""
+
+SEPARATING_HYPERPLANE_FAMILY = ControllerFamily(
+    name="separating_hyperplane",
+    dimension=2,
+    params_for_start=sh_params_for_start,
+    check_report=sh_check_report,
+    make_controller=sh_controller,
+    solver_config=sh_solver_config,
+    sampled_data_check=sh_sampled_data_check,
+    scan_perception=scan_obstacles,
+    sensing_check=sh_sensing_check,
+    map_perception=map_obstacles,
+    keys=SEPARATING_HYPERPLANE,
+    summary="baseline: Arslan–Koditschek separating hyperplanes (SPEC §4)",
+    figures="hybridnav.viz.comparison:write_baseline_figures",
+)
+"""``controller.type: separating_hyperplane`` (entry point ``hybridnav.controllers``)."""

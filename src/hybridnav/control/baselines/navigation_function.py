@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hybridnav.control.baselines import SingleModeController
+from hybridnav.control.baselines.base import SingleModeController
 from hybridnav.control.common import finite_positive
 from hybridnav.errors import ParameterError
 from hybridnav.geometry import Disk

@@ -1,5 +1,9 @@
 """Admissibility of the reshaping parameter α (chapter 4, §4.3; SPEC §2).
 
+The rules of the chapter-4 controller on a world: they take a
+:class:`~hybridnav.world.World` and build on the reshaping M(O_W, α) of
+:mod:`hybridnav.geometry.reshaping`, which takes shapes only.
+
 The chapter-4 controller needs, for the chosen α:
 
 - Assumption 4.1 (independent of α): ``int W_ra`` path-connected and ``0 ∈ int W_ra``;
@@ -19,7 +23,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -35,9 +38,7 @@ from hybridnav.geometry.reshaping import (
     obstacle_union,
     reshape_with,
 )
-
-if TYPE_CHECKING:
-    from hybridnav.world import World
+from hybridnav.world import World
 
 __all__ = [
     "Admissibility",
@@ -168,7 +169,7 @@ def _assumption_4_1(
     world: World, ra: float, quad_segs: int, union: BaseGeometry | None
 ) -> _Assumption41:
     scale = _scale(world)
-    w_ra = eroded_free_space(world, ra, quad_segs, union)
+    w_ra = eroded_free_space(world.obstacles, world.workspace, ra, quad_segs, union)
     n = path_components(w_ra, touch_tol=-1.0, min_area=1e-18 * scale * scale)  # no OverflowError
     d0 = float(world.target_clearance)
     reasons: list[str] = []
@@ -529,7 +530,8 @@ def admissibility(
 ) -> Admissibility:
     """Check Assumption 4.1, Lemma 4.3 and Assumption 4.2 for one α (SPEC §2).
 
-    ``reshaped`` reuses an already computed ``reshape(world, alpha, quad_segs)``.  Every
+    ``reshaped`` reuses an already computed
+    ``reshape(world.obstacles, world.workspace, alpha, quad_segs)``.  Every
     condition is evaluated (the report lists every failure), except that Assumption 4.2
     and the V_ra test need W_α ≠ ∅.  Raises ValueError for a 3D world or α, ra not
     finite and positive.
@@ -543,11 +545,11 @@ def admissibility(
             f"the reshaped world was built with α = {reshaped.alpha:g}, quad_segs = "
             f"{reshaped.quad_segs}, not α = {a:g}, quad_segs = {quad_segs}"
         )
-    union = obstacle_union(world, quad_segs)
+    union = obstacle_union(world.obstacles, quad_segs)
     a41 = _assumption_4_1(world, r, quad_segs, union)
     w_alpha = reshaped.w_alpha if reshaped is not None else None
     if w_alpha is None:
-        w_alpha = eroded_free_space(world, a, quad_segs, union)
+        w_alpha = eroded_free_space(world.obstacles, world.workspace, a, quad_segs, union)
     return _admissibility(world, a, r, quad_segs, reshaped, spacing, rel_tol, a41, union, w_alpha)
 
 
@@ -594,7 +596,7 @@ def _admissibility(
         if n_alpha:
             rw = reshaped
             if rw is None:
-                rw = reshape_with(world, a, quad_segs, union, w_alpha)
+                rw = reshape_with(world.obstacles, world.workspace, a, quad_segs, union, w_alpha)
             rb = check_assumption_4_2(rw, spacing, rel_tol)
             why = rb.reason(rw)
             if why is not None:
@@ -666,7 +668,7 @@ def _default_alpha_max(world: World, quad_segs: int, union: BaseGeometry) -> flo
     """The inradius of the free space (bounded W: W_α is empty beyond it), else the size
     of the box holding the obstacles and the target (larger α only shrinks V_ra)."""
     if world.workspace is not None:
-        free = eroded_free_space(world, 0.0, quad_segs, union)
+        free = eroded_free_space(world.obstacles, world.workspace, 0.0, quad_segs, union)
         best = 0.0
         for p in _parts(free, 0.0):
             c = polylabel(p, tolerance=1e-4 * max(1.0, math.sqrt(p.area)))
@@ -721,7 +723,7 @@ def largest_admissible_alpha(
     r = _positive(ra, "ra")
     if not (ratio > 1.0 and math.isfinite(ratio)) or refine < 1 or levels < 0:
         raise ValueError("need ratio > 1, refine >= 1 and levels >= 0")
-    union = obstacle_union(world, quad_segs)
+    union = obstacle_union(world.obstacles, quad_segs)
     a41 = _assumption_4_1(world, r, quad_segs, union)
     top = _default_alpha_max(world, quad_segs, union) if alpha_max is None else alpha_max
     top = float(top)
@@ -803,7 +805,7 @@ def _cheap_then_full(
     union: BaseGeometry,
 ) -> Admissibility:
     """The report at α; Assumption 4.2 is skipped when Lemma 4.3 already fails."""
-    w_alpha = eroded_free_space(world, a, quad_segs, union)
+    w_alpha = eroded_free_space(world.obstacles, world.workspace, a, quad_segs, union)
     return _admissibility(
         world, a, ra, quad_segs, None, None, rel_tol, a41, union, w_alpha, lazy=True
     )
