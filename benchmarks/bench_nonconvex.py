@@ -10,14 +10,24 @@ jump-set test, flow map) of :class:`HybridNonconvex2D` on the Fig. 4.16-like wor
   itself is cast once outside the timing), on a straight face (one ring contact) and in
   a concave corner (the ring wedged against two faces);
 
-and the wall time of the whole ``u-trap`` run from the map and from the LiDAR.
+and the wall time of the whole ``u-trap`` run from the map and from the LiDAR.  The two
+scan steps are timed as the minimum over batches (the machine may be shared) and their
+ratio printed: issue 13 asks the wedged-corner step for at most 3× the straight face.
+
+``python benchmarks/bench_nonconvex.py --check N`` instead compares the wedged-ring search
+with the plain enumeration ``_exhaustive`` on the first N generated scans of
+``tests/perception/test_ring2d_search.py`` (the test runs 120 of them).
 """
 
 from __future__ import annotations
 
+import importlib.util
+import math
 import statistics
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -29,8 +39,10 @@ from hybridnav.sensors.lidar2d import Lidar2D
 from hybridnav.world import World
 
 
-def per_call_us(fn: Callable[[], object], n: int = 5_000, batches: int = 5) -> float:
-    """Median over batches of the mean time per call, in µs."""
+def per_call_us(
+    fn: Callable[[], object], n: int = 5_000, batches: int = 5, best: bool = False
+) -> float:
+    """Median (or, with ``best``, minimum) over batches of the mean time per call, in µs."""
     fn()
     out = []
     for _ in range(batches):
@@ -38,7 +50,50 @@ def per_call_us(fn: Callable[[], object], n: int = 5_000, batches: int = 5) -> f
         for _ in range(n):
             fn()
         out.append((time.perf_counter() - t0) / n * 1e6)
-    return statistics.median(out)
+    return min(out) if best else statistics.median(out)
+
+
+def check_against_enumeration(n: int) -> None:
+    """The wedged-ring search against ``_exhaustive`` on n generated scans."""
+    from hybridnav.perception.ring2d import _exhaustive, _ring_center_kernel
+
+    path = Path(__file__).resolve().parents[1] / "tests" / "perception" / "test_ring2d_search.py"
+    spec = importlib.util.spec_from_file_location("test_ring2d_search", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    counts: dict[int, int] = {}
+    over = 0.0
+    under = 0.0
+    bad = 0
+    only_search = 0
+    for seed in range(n):
+        case, _kind = mod.generated_scan(seed)
+        cx, cy, _, status = _ring_center_kernel(*case)
+        counts[status] = counts.get(status, 0) + 1
+        if status not in (2, 3):
+            continue
+        x1, x2, vr, tol = case[5], case[6], case[8], case[9]
+        qx, qy, qr = mod.returns(case)
+        ex, ey, _, est = _exhaustive(qx, qy, qr, len(qx), x1, x2, vr, (vr - tol) ** 2,
+                                     float(qr.min()))
+        if status == 3:
+            bad += est != 3
+            continue
+        gap = min(math.hypot(a - cx, b - cy) for a, b in zip(qx, qy, strict=True))
+        t = math.hypot(cx - x1, cy - x2)
+        if gap < vr - tol - 1e-12 or not t < vr:
+            bad += 1
+        elif est == 3:
+            only_search += 1  # an arc end the enumeration does not try
+        else:
+            te = math.hypot(ex - x1, ey - x2)
+            over = max(over, t - te)
+            under = max(under, te - t)
+    print(f"{n} generated scans, statuses {dict(sorted(counts.items()))}: failures "
+          f"(status 3 where the enumeration finds a centre, or c* not admissible) {bad}; "
+          f"a wedged centre the enumeration does not find {only_search}; wedged c* farther "
+          f"than the enumeration's by at most {over:.3g} m, nearer by at most {under:.3g} m")
 
 
 U = Polygon(
@@ -71,6 +126,7 @@ def main() -> None:
     lidar = Lidar2D(range=3.0, resolution_deg=1.0)
     ring = RingScanPerception(0.3, 0.1, params.gamma)
     scene = world.scene
+    scan_us: list[float] = []
     for label, x, q in (
         ("straight face, m = 1", np.array((-2.7, 0.0)), q1),
         ("concave corner, m = 1", np.array((-2.65, 1.3)), q1),
@@ -83,14 +139,17 @@ def main() -> None:
 
         fixed = Fixed()
 
-        def step(x: np.ndarray = x, q: NonconvexState = q, fixed: Fixed = fixed) -> object:
+        def scan_step(x: np.ndarray = x, q: NonconvexState = q, fixed: Fixed = fixed) -> object:
             return ctrl.step(x, q, fixed)  # type: ignore[arg-type]
 
         def cast(x: np.ndarray = x) -> object:
             return lidar.scan(scene, x)
 
-        print(f"  scan, {label:<22} {per_call_us(step, n=1000):8.2f}"
+        us = per_call_us(scan_step, n=300, batches=30, best=True)
+        scan_us.append(us)
+        print(f"  scan, {label:<22} {us:8.2f}"
               f"   (+ ray casting the scan: {per_call_us(cast, n=1000):.2f})")
+    print(f"  wedged corner / straight face: {scan_us[1] / scan_us[0]:.2f}x (issue 13: <= 3x)")
 
     from hybridnav.runner import run_scenario
     from hybridnav.scenario import load_scenario
@@ -110,4 +169,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--check":
+        check_against_enumeration(int(sys.argv[2]))
+    else:
+        main()

@@ -31,6 +31,7 @@ def test_reproduce_refuses_an_unknown_chapter(
     assert "chapter9" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_run_animate_writes_an_animation(tmp_path: Path) -> None:
     assert main(["run", "single-obstacle", "--out", str(tmp_path), "--animate", "-q"]) == 0
     anims = list(tmp_path.glob("single-obstacle.*"))

@@ -126,6 +126,7 @@ def test_fig4_19_crosses_the_gap_in_avoidance_with_the_ring_wedged() -> None:
     assert d1[0] < d2[0] and d1[-1] > d2[-1]  # it crossed from O1's side to O2's
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", CHAPTER4)
 def test_scenario_passes_check(name: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check", name]) == 0
@@ -133,6 +134,7 @@ def test_scenario_passes_check(name: str, capsys: pytest.CaptureFixture[str]) ->
     assert f"{name}: valid" in out and "hybrid_nonconvex_2d" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", CHAPTER4)
 def test_every_run_reaches_without_collision(name: str) -> None:
     scenario = load_scenario(name)

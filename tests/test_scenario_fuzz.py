@@ -17,6 +17,7 @@ import random
 import time
 from typing import Any
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -368,6 +369,7 @@ TEXTS = shipped_texts()
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
+@pytest.mark.slow
 @given(seed=st.integers(min_value=0, max_value=2**64 - 1))
 def test_mutated_scenarios_load_or_are_refused_with_a_key(seed: int) -> None:
     name, text = mutated_scenario(TEXTS, random.Random(seed))

@@ -19,6 +19,7 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+@pytest.mark.slow
 def test_local_cluster_gives_the_rows_of_the_local_pool(
     micro_pool_dir: Path, tmp_path: Path
 ) -> None:

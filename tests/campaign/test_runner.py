@@ -193,6 +193,7 @@ def test_process_pool_gives_the_rows_of_one_process(micro: Campaign, micro_pool_
     same_rows(read_rows(micro_pool_dir), read_rows(res.rows_path))
 
 
+@pytest.mark.slow
 def test_a_3d_campaign(tmp_path: Path, write_spec: Any) -> None:
     spec = {
         "name": "c3d",

@@ -138,6 +138,7 @@ def test_loader_rules_are_applied_at_the_campaign_key() -> None:
     )
 
 
+@pytest.mark.slow
 def test_run_seeds_are_derived_from_the_seed_and_the_run() -> None:
     a = run_seed(3, 7, 0)
     assert a == run_seed(3, 7, 0)

@@ -199,6 +199,7 @@ def test_map_based_runs_satisfy_theorem_4_1(cases: list[Case]) -> None:
     assert band_excess < 0.05 * p.gamma_s, band_excess
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sigma", [0.0, 0.01])
 def test_lidar_runs_satisfy_theorem_4_1(cases: list[Case], sigma: float) -> None:
     for c in cases[:N_LIDAR]:

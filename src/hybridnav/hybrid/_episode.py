@@ -188,6 +188,19 @@ def _monitor(clearance, true_scene, x, cfg, dim):  # type: ignore[no-untyped-def
     return c, RUNNING
 
 
+@njit(cache=True)
+def _record(n, t, j, x, f, q, clear, T, J, X, U, Q, C):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Row n of the arc: t, j, x, u = f, q and the clearance (the reference's _Rows.add)."""
+    T[n] = t
+    J[n] = j
+    for i in range(x.shape[0]):
+        X[n, i] = x[i]
+        U[n, i] = f[i]
+    for i in range(q.shape[0]):
+        Q[n, i] = q[i]
+    C[n] = clear
+
+
 @njit(EPISODE_SIGNATURE, cache=True)
 def episode(  # type: ignore[no-untyped-def]
     observe,
@@ -265,14 +278,7 @@ def episode(  # type: ignore[no-untyped-def]
         for i in range(dim):
             anchor[i] = x[i]
         stall_t = 0.0
-        T[n] = t
-        J[n] = j
-        for i in range(dim):
-            X[n, i] = x[i]
-            U[n, i] = f[i]
-        for i in range(nq):
-            Q[n, i] = q[i]
-        C[n] = clear
+        _record(n, t, j, x, f, q, clear, T, J, X, U, Q, C)
         n += 1
 
     for _ in range(budget * (max_consec + 1) + 1):
@@ -307,14 +313,7 @@ def episode(  # type: ignore[no-untyped-def]
                 consecutive += 1
                 last_jump_t = t
                 _flow_map(flow, observe, scene, x, q, obs, p, cfg, dim, f)
-                T[n] = t
-                J[n] = j
-                for i in range(dim):
-                    X[n, i] = x[i]
-                    U[n, i] = f[i]
-                for i in range(nq):
-                    Q[n, i] = q[i]
-                C[n] = clear
+                _record(n, t, j, x, f, q, clear, T, J, X, U, Q, C)
                 n += 1
                 if consecutive > max_consec or n_jumps > max_jumps:
                     stop = ZENO
@@ -373,14 +372,7 @@ def episode(  # type: ignore[no-untyped-def]
                     r2 += x[i] * x[i]
                 if t - stall_t >= stall_window and math.sqrt(r2) > stall_radius:
                     stop = STALLED
-        T[n] = t
-        J[n] = j
-        for i in range(dim):
-            X[n, i] = x[i]
-            U[n, i] = f[i]
-        for i in range(nq):
-            Q[n, i] = q[i]
-        C[n] = clear
+        _record(n, t, j, x, f, q, clear, T, J, X, U, Q, C)
         n += 1
     else:
         stop = MAX_STEPS

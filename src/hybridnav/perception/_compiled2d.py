@@ -13,10 +13,9 @@ import hybridnav.geometry._kernels2d as _k
 from hybridnav.hybrid._episode import CLEARANCE, OBSERVE
 
 
-@njit(OBSERVE.signature, cache=True)
-def observe_map(scene, x, obs):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
-    """MapPerception.observe(x) into obs."""
-    k, d, cx, cy, count, seg_d = _k.scene_observe(scene, x[0], x[1])
+@njit(cache=True)
+def _fill(obs, d, k, cx, cy, count, seg_d):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """obs = [d, k, Π, n_closest, seg_d, tilt = 0] (an Observation from a map)."""
     obs[0] = d
     obs[1] = k
     obs[2] = cx
@@ -24,6 +23,13 @@ def observe_map(scene, x, obs):  # type: ignore[no-untyped-def]  # pragma: no co
     obs[4] = count
     obs[5] = seg_d
     obs[6] = 0.0
+
+
+@njit(OBSERVE.signature, cache=True)
+def observe_map(scene, x, obs):  # type: ignore[no-untyped-def]  # pragma: no cover - compiled
+    """MapPerception.observe(x) into obs."""
+    k, d, cx, cy, count, seg_d = _k.scene_observe(scene, x[0], x[1])
+    _fill(obs, d, k, cx, cy, count, seg_d)
 
 
 @njit(CLEARANCE.signature, cache=True)
@@ -44,18 +50,7 @@ def observe_reshaped(scene, x, obs):  # type: ignore[no-untyped-def]  # pragma: 
         dw = _k.scene_workspace_distance(scene, x1, x2)
         if dw < d:
             _, wx, wy, n = _k._ws_closest(scene, wo, x1, x2)
-            obs[0] = dw
-            obs[1] = scene[0]
-            obs[2] = wx
-            obs[3] = wy
-            obs[4] = n
-            obs[5] = _k._ws_segment_distance(scene, wo, x1, x2, 0.0, 0.0)
-            obs[6] = 0.0
+            seg_w = _k._ws_segment_distance(scene, wo, x1, x2, 0.0, 0.0)
+            _fill(obs, dw, scene[0], wx, wy, n, seg_w)
             return
-    obs[0] = d
-    obs[1] = k
-    obs[2] = cx
-    obs[3] = cy
-    obs[4] = count
-    obs[5] = seg_d
-    obs[6] = 0.0
+    _fill(obs, d, k, cx, cy, count, seg_d)

@@ -255,7 +255,7 @@ _REFINE_RADIUS = 0.02
 (m); the candidates sample ∂C at the scan's spacing, far finer than this."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _violator(
     cx: float,
     cy: float,
@@ -294,30 +294,49 @@ def _violator(
     return -1
 
 
-@njit(cache=True)
-def _crossing(
-    ax: float, ay: float, bx: float, by: float, vr: float, x1: float, x2: float
-) -> tuple[bool, float, float]:
-    """The crossing of ∂B_vr(a) and ∂B_vr(b) nearer (x1, x2); False when they do not
-    cross."""
-    dx = bx - ax
-    dy = by - ay
-    dd = dx * dx + dy * dy
-    if dd >= 4.0 * vr * vr or dd == 0.0:
-        return (False, math.nan, math.nan)
-    dl = math.sqrt(dd)
-    h = math.sqrt(vr * vr - 0.25 * dd)
-    mx = ax + 0.5 * dx
-    my = ay + 0.5 * dy
-    nx = -dy / dl
-    ny = dx / dl
-    p1x = mx + h * nx
-    p1y = my + h * ny
-    p2x = mx - h * nx
-    p2y = my - h * ny
-    if (p1x - x1) ** 2 + (p1y - x2) ** 2 <= (p2x - x1) ** 2 + (p2y - x2) ** 2:
-        return (True, p1x, p1y)
-    return (True, p2x, p2y)
+@njit(cache=True, error_model="numpy")
+def _row_crossings(
+    qx: NDArray[np.float64],
+    qy: NDArray[np.float64],
+    a: int,
+    n: int,
+    vr: float,
+    x1: float,
+    x2: float,
+    dds: NDArray[np.float64],
+    pxs: NDArray[np.float64],
+    pys: NDArray[np.float64],
+) -> None:
+    """For every b in (a, n): ``dds[b]`` = ‖λ_b − λ_a‖² and (pxs[b], pys[b]) the crossing
+    of ∂B_vr(λ_a) and ∂B_vr(λ_b) nearer (x1, x2) — meaningful only where
+    0 < dds[b] < 4vr² (the circles cross).  Branch-free, so that it vectorises (hence
+    numpy's error model: a coincident pair divides by zero into a NaN no one reads);
+    per pair the arithmetic of the crossing of two circles, operation for operation:
+    the midpoint m, h = √(vr² − ‖λ_b − λ_a‖²/4) along the unit normal of λ_a λ_b, and
+    of m ± h·n the one nearer (x1, x2) (the first on a tie)."""
+    ax = qx[a]
+    ay = qy[a]
+    vv = vr * vr
+    for b in range(a + 1, n):
+        dx = qx[b] - ax
+        dy = qy[b] - ay
+        dd = dx * dx + dy * dy
+        dds[b] = dd
+        dl = math.sqrt(dd)
+        h = math.sqrt(max(vv - 0.25 * dd, 0.0))
+        mx = ax + 0.5 * dx
+        my = ay + 0.5 * dy
+        nx = -dy / dl
+        ny = dx / dl
+        p1x = mx + h * nx
+        p1y = my + h * ny
+        p2x = mx - h * nx
+        p2y = my - h * ny
+        e1 = (p1x - x1) * (p1x - x1) + (p1y - x2) * (p1y - x2)
+        e2 = (p2x - x1) * (p2x - x1) + (p2y - x2) * (p2y - x2)
+        first = e1 <= e2
+        pxs[b] = p1x if first else p2x
+        pys[b] = p1y if first else p2y
 
 
 _SQ_MARGIN = 1e-9
@@ -332,6 +351,13 @@ _WIN_SLACK = 1e-6
 
 _FEATURE_COS = math.cos(math.radians(15.0))
 """A return where the scanned boundary turns by more than 15° (or ends) is a feature."""
+
+_ARC_RESEED = 32
+"""Beams between exact bearings in the contact screen of :func:`_arc_segment_distance`."""
+
+_ROUNDS = 64
+"""Bound on the rounds of the first stage of the search (each doubles its band of t; the
+last takes every remaining candidate)."""
 
 
 @njit(cache=True)
@@ -352,7 +378,7 @@ def _is_feature(
     return (ax * bx + ay * by) < _FEATURE_COS * la * lb
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _normal(
     k: int,
     qx: NDArray[np.float64],
@@ -585,6 +611,18 @@ def _ring_center_kernel(
     contacts (wedged ring); 3: no admissible centre within vr of x (a gap narrower
     than 2vr holds x).  A centre is admissible when every return is at least vr − tol
     from it.
+
+    The wedged search (issue 13 made it faster without changing a bit of its answer:
+    checked on the 1061 wedged rings of the shipped scenarios and on generated scans,
+    ``tests/perception/test_ring2d_search.py``): the nearest admissible radial or
+    offset point in rounds of increasing distance (not a sort of all 2m), the feature
+    test on squares, and the crossings near the bound computed a row at a time by the
+    branch-free :func:`_row_crossings`, their admissibility against the returns that can
+    reach them only.  Today's costs (µs, a 1° scan, the concave corner of
+    ``benchmarks/bench_nonconvex.py``): ~3 to place the returns, ~8 for the first stage,
+    ~2 for the features, ~20 for the crossings (about 2,500 pairs of the ~70 circles
+    through the bound's neighbourhood: with the tolerance tol most crossings near the
+    bound lie within the band vr − tol … vr of a third return, so each one is computed).
     """
     n = ranges.shape[0]
     qx = np.empty(n)
@@ -620,39 +658,106 @@ def _ring_center_kernel(
     if _valid(cx, cy, qx, qy, m, lim2):
         return (cx, cy, 1, 1)
     # wedged ring: c* lies on ∂C, i.e. on the part of some circle ∂B_vr(λ_k) that no
-    # other disk covers.  1) An upper bound from points of ∂C found cheaply: the radial
-    # points of every circle and the offset points λ_k + vr·n_k (n_k the normal of the
-    # scanned boundary at λ_k, from its neighbours), the ones no disk covers.
-    cxs = np.empty(2 * m)
-    cys = np.empty(2 * m)
-    cts = np.empty(2 * m)
-    cks = np.empty(2 * m, dtype=np.int64)
+    # other disk covers.  1) An upper bound from points of ∂C found cheaply: the nearest
+    # admissible one among the radial points of every circle and the offset points
+    # λ_k + vr·n_k (n_k the normal of the scanned boundary at λ_k, from its neighbours).
+    # A point nearer x than vr − tol − d(x, O_W) is within vr − tol of the nearest return:
+    # those are dropped unchecked; the others are taken in rounds of increasing t
+    # (t ≤ lo + 0.01vr, then a band twice as wide, ...), each sorted by t, so the first
+    # admissible one is the nearest (the same point as sorting them all; the distance of an
+    # offset point is first estimated with sqrt, far inside the 1e-9 margins of a round,
+    # and computed exactly — math.hypot, as it is reported — inside its round).
+    lo = lim - dmin - 1e-9
+    ct = np.empty(2 * m)
+    ck = np.empty(2 * m, dtype=np.int64)  # 2k: the radial point of λ_k, 2k + 1: its offset
     nc = 0
     for k in range(m):
-        cxs[nc] = qx[k] + vr * (x1 - qx[k]) / qr[k]
-        cys[nc] = qy[k] + vr * (x2 - qy[k]) / qr[k]
-        cts[nc] = abs(vr - qr[k])
-        cks[nc] = k
-        nc += 1
-        ok, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
-        if ok:
-            cxs[nc] = qx[k] + vr * nx
-            cys[nc] = qy[k] + vr * ny
-            cts[nc] = math.hypot(cxs[nc] - x1, cys[nc] - x2)
-            cks[nc] = k
+        t = abs(vr - qr[k])
+        if t >= lo:
+            ct[nc] = t
+            ck[nc] = 2 * k
             nc += 1
+        ka = k - 1 if k > 0 and qi[k] - qi[k - 1] == 1 else k
+        kb = k + 1 if k + 1 < m and qi[k + 1] - qi[k] == 1 else k
+        if ka == kb:
+            continue  # no normal (_normal)
+        tx = qx[kb] - qx[ka]
+        ty = qy[kb] - qy[ka]
+        if tx == 0.0 and ty == 0.0:
+            continue
+        tl = math.sqrt(tx * tx + ty * ty)
+        nx = -ty / tl
+        ny = tx / tl
+        side = nx * (x1 - qx[k]) + ny * (x2 - qy[k])
+        if abs(side) <= 1e-9 * qr[k]:
+            # the normal nearly across the line of sight: its orientation as _normal
+            # decides it, and the distance exact
+            _, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
+            t = math.hypot(qx[k] + vr * nx - x1, qy[k] + vr * ny - x2)
+        else:
+            if side < 0.0:
+                nx = -nx
+                ny = -ny
+            px = qx[k] + vr * nx - x1
+            py = qy[k] + vr * ny - x2
+            t = math.sqrt(px * px + py * py)
+        if t >= lo:
+            ct[nc] = t
+            ck[nc] = 2 * k + 1
+            nc += 1
+    te = np.empty(nc)
+    taken = np.zeros(nc, dtype=np.bool_)
+    order = np.empty(nc, dtype=np.int64)
     best = math.inf
     bx = math.nan
     by = math.nan
     hint = 0
-    for ci in np.argsort(cts[:nc]):  # nearest first: the first admissible one is the bound
-        hint = _violator(cxs[ci], cys[ci], qx, qy, m, lim2, hint, cks[ci])
-        if hint < 0:
-            best = cts[ci]
-            bx = cxs[ci]
-            by = cys[ci]
-            hint = 0
+    t_lo = lo
+    width = 0.01 * vr
+    left = nc
+    for rnd in range(_ROUNDS):
+        if left == 0 or best < math.inf:
             break
+        t_hi = t_lo + width if rnd + 1 < _ROUNDS else math.inf
+        no = 0
+        for c in range(nc):
+            if taken[c] or ct[c] >= t_hi + 1e-9:
+                continue
+            k = ck[c] >> 1
+            if ck[c] & 1:
+                _, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
+                te[c] = math.hypot(qx[k] + vr * nx - x1, qy[k] + vr * ny - x2)
+            else:
+                te[c] = ct[c]
+            if te[c] >= t_hi:
+                continue  # a later round's
+            taken[c] = True
+            left -= 1
+            s = no  # insertion by t (at most nc steps)
+            while s > 0 and te[order[s - 1]] > te[c]:
+                order[s] = order[s - 1]
+                s -= 1
+            order[s] = c
+            no += 1
+        for s in range(no):
+            c = order[s]
+            k = ck[c] >> 1
+            if ck[c] & 1:
+                _, nx, ny = _normal(k, qx, qy, qi, m, x1, x2)
+                px = qx[k] + vr * nx
+                py = qy[k] + vr * ny
+            else:
+                px = qx[k] + vr * (x1 - qx[k]) / qr[k]
+                py = qy[k] + vr * (x2 - qy[k]) / qr[k]
+            hint = _violator(px, py, qx, qy, m, lim2, hint, k)
+            if hint < 0:
+                best = te[c]
+                bx = px
+                by = py
+                hint = 0
+                break
+        t_lo = t_hi
+        width *= 2.0
     # Only returns within best + vr of x can touch or cut a centre nearer than best:
     # keep those for the exact stages (in a corner, about half of them).
     if best < math.inf:
@@ -668,12 +773,28 @@ def _ring_center_kernel(
         m = keep
     # 1b) Where the scanned boundary ends or turns sharply (a convex corner, the edge
     # of a gap) a circle keeps a long uncovered arc that the offset points miss: its
-    # nearest uncovered point exactly.
+    # nearest uncovered point exactly.  (_is_feature, inline: its cosine test decided on
+    # squares when clear by a relative margin, by _is_feature itself otherwise.)
     lo_buf = np.empty(m)
     hi_buf = np.empty(m)
+    fc2 = _FEATURE_COS * _FEATURE_COS
     for k in range(m):
-        if abs(vr - qr[k]) >= best or not _is_feature(k, qx, qy, qi, m):
+        if abs(vr - qr[k]) >= best:
             continue
+        if not (k == 0 or k + 1 >= m or qi[k] - qi[k - 1] != 1 or qi[k + 1] - qi[k] != 1):
+            ax = qx[k] - qx[k - 1]
+            ay = qy[k] - qy[k - 1]
+            bx_ = qx[k + 1] - qx[k]
+            by_ = qy[k + 1] - qy[k]
+            if not ((ax == 0.0 and ay == 0.0) or (bx_ == 0.0 and by_ == 0.0)):
+                dot = ax * bx_ + ay * by_
+                if dot > 0.0:
+                    lhs = dot * dot
+                    rhs = fc2 * (ax * ax + ay * ay) * (bx_ * bx_ + by_ * by_)
+                    if lhs > rhs * (1.0 + _SQ_MARGIN):
+                        continue
+                    if not lhs < rhs * (1.0 - _SQ_MARGIN) and not _is_feature(k, qx, qy, qi, m):
+                        continue
         # the points of the circle nearer x than best: |θ| < acos(cwin) (law of cosines,
         # widened by a slack); when one disk covers all of them, nothing here beats best
         if best < math.inf and qr[k] > 0.0:
@@ -702,10 +823,21 @@ def _ring_center_kernel(
         ns = 0
         r_lo = (vr - _REFINE_RADIUS) ** 2 * (1.0 - _SQ_MARGIN) if vr > _REFINE_RADIUS else 0.0
         r_hi = (vr + _REFINE_RADIUS) ** 2 * (1.0 + _SQ_MARGIN)
+        # the only returns that can cut a crossing within 2·_REFINE_RADIUS of the best
+        # point: those within vr − tol + 2·_REFINE_RADIUS of it (with a margin far above
+        # rounding); the admissibility tests below scan these
+        kx = np.empty(m)
+        ky = np.empty(m)
+        nkeep = 0
+        k_hi = (lim + 2.0 * _REFINE_RADIUS) ** 2 * (1.0 + 1e-6)
         for k in range(m):
             dx = qx[k] - bx
             dy = qy[k] - by
             dd = dx * dx + dy * dy
+            if dd < k_hi:
+                kx[nkeep] = qx[k]
+                ky[nkeep] = qy[k]
+                nkeep += 1
             if dd < r_lo or dd > r_hi:
                 continue
             if abs(math.hypot(dx, dy) - vr) <= _REFINE_RADIUS:
@@ -725,30 +857,39 @@ def _ring_center_kernel(
         # is computed (with a slack far above rounding, so no decision changes).
         rho2 = np.empty(ns)
         r2 = np.empty(ns)
+        nqx = np.empty(ns)
+        nqy = np.empty(ns)
         for a in range(ns):
             i = near[a]
             rho2[a] = (qx[i] - cbx) ** 2 + (qy[i] - cby) ** 2
             r2[a] = qr[i] * qr[i]
+            nqx[a] = qx[i]
+            nqy[a] = qy[i]
         g16 = 16.0 * _REFINE_RADIUS * _REFINE_RADIUS * (1.0 + _SQ_MARGIN)
+        four = 4.0 * vr * vr
+        hint = 0
+        dds = np.empty(ns)
+        pxs = np.empty(ns)
+        pys = np.empty(ns)
         for a in range(ns):
             i = near[a]
             # every point of circle i is at least |vr − r_i| from x
             if abs(vr - qr[i]) > best * (1.0 + _SQ_MARGIN):
                 continue
+            # the crossings of circle i with the later ones, all at once (vectorised)
+            _row_crossings(nqx, nqy, a, ns, vr, cbx, cby, dds, pxs, pys)
             for b2 in range(a + 1, ns):
-                j = near[b2]
-                dx = qx[j] - qx[i]
-                dy = qy[j] - qy[i]
-                dd = dx * dx + dy * dy
+                dd = dds[b2]
                 dg = abs(rho2[b2] - rho2[a]) - _ABS_SLACK
                 if dg > 0.0 and dg * dg > g16 * dd:
                     continue
                 dt = abs(r2[b2] - r2[a]) - _ABS_SLACK
                 if dt > 0.0 and dt * dt > 4.0 * b2_hi * dd:
                     continue
-                ok, px, py = _crossing(qx[i], qy[i], qx[j], qy[j], vr, cbx, cby)
-                if not ok:
-                    continue
+                if dd >= four or dd == 0.0:
+                    continue  # the circles do not cross
+                px = pxs[b2]
+                py = pys[b2]
                 ex_ = px - x1
                 ey_ = py - x2
                 t2 = ex_ * ex_ + ey_ * ey_
@@ -765,12 +906,12 @@ def _ring_center_kernel(
                     t = math.hypot(ex_, ey_)
                     if t >= best:
                         continue
-                if 0 <= hint < m:
-                    hx = px - qx[hint]
-                    hy = py - qy[hint]
+                if 0 <= hint < nkeep:
+                    hx = px - kx[hint]
+                    hy = py - ky[hint]
                     if hx * hx + hy * hy < lim2:
                         continue  # the last violator cuts this crossing too
-                hint = _violator(px, py, qx, qy, m, lim2, hint, i)
+                hint = _violator(px, py, kx, ky, nkeep, lim2, hint, 0)
                 if hint < 0:
                     best = math.hypot(ex_, ey_)
                     bx = px
@@ -810,9 +951,26 @@ def _arc_segment_distance(
     # a return farther from x than ‖x − c‖ + vr + tol (by a margin far above rounding)
     # cannot be a contact: skip it before the trigonometry
     rfar = (math.hypot(x1 - cx, x2 - cy) + vr + tol) * (1.0 + _SQ_MARGIN)
+    # The bearing's cosine and sine from a rotation recurrence, reseeded every
+    # _ARC_RESEED beams (drift ≤ ~1e-14), screen the returns: only one within tol + 1e-9
+    # of the ring by that estimate is tested exactly (math.cos, math.sin, math.hypot).
+    c_inc = math.cos(inc)
+    s_inc = math.sin(inc)
+    ce = 1.0
+    se = 0.0
     for i in range(n):
+        if i % _ARC_RESEED == 0:
+            th = angle_min + i * inc + heading
+            ce = math.cos(th)
+            se = math.sin(th)
+        else:
+            ce, se = ce * c_inc - se * s_inc, se * c_inc + ce * s_inc
         r = ranges[i]
         if not (math.isfinite(r) and rmin <= r <= rmax) or r > rfar:
+            continue
+        ex = x1 + r * ce - cx
+        ey = x2 + r * se - cy
+        if abs(math.sqrt(ex * ex + ey * ey) - vr) > tol + 1e-9:
             continue
         th = angle_min + i * inc + heading
         qx = x1 + r * math.cos(th) - cx
@@ -836,7 +994,13 @@ def _arc_segment_distance(
     sy = -x2
     ll = sx * sx + sy * sy
     best = math.inf
-    for k in range(steps):
+    # Consecutive samples are at most dstep = vr·span/(steps − 1) apart (an arc is longer
+    # than its chord) and d(·, Ls) is 1-Lipschitz: after a sample at d, the next
+    # ⌊(d − best)/dstep⌋ cannot be below best and are not computed (with a slack far
+    # above rounding: the minimum is that of every sample, bit for bit).
+    dstep = vr * span / (steps - 1) * (1.0 + 1e-9)
+    k = 0
+    while k < steps:  # k grows by at least 1 per pass
         t = start + span * k / (steps - 1)
         px = cx + vr * math.cos(t) - x1
         py = cy + vr * math.sin(t) - x2
@@ -844,6 +1008,10 @@ def _arc_segment_distance(
         d = math.hypot(px - u * sx, py - u * sy)
         if d < best:
             best = d
+        k += 1
+        ahead = d - best - 1e-12
+        if ahead > 0.0 and dstep > 0.0:
+            k += int(min(ahead / dstep, float(steps)))
     return best
 
 
