@@ -94,7 +94,7 @@ def test_missing_file_and_unknown_name(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["run", str(tmp_path)]) == 2
     _, err = capsys.readouterr()
     assert f"{missing}: file: no such file" in err
-    assert "no-such-scenario: file: " in err and "single-obstacle" in err
+    assert "no-such-scenario: file: " in err and "`hybridnav list` lists them" in err
     assert "Traceback" not in err
 
 
@@ -135,7 +135,8 @@ def test_check_prints_what_it_derived(capsys: pytest.CaptureFixture[str]) -> Non
     assert main(["check", "fig3-6-map"]) == 0
     out = capsys.readouterr().out
     assert "fig3-6-map: valid" in out
-    assert "r_bar" in out and "rs_bar" in out and "gamma" in out
+    assert "r̄ (Assumptions 3.1, 5.1): " in out and "r̄s, the largest admissible rs" in out
+    assert "gamma" in out
 
 
 def test_check_json(capsys: pytest.CaptureFixture[str]) -> None:

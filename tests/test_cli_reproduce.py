@@ -11,9 +11,17 @@ from PIL import Image
 from hybridnav.cli import main
 
 
-def test_reproduce_writes_figures_and_an_index(tmp_path: Path) -> None:
+def test_reproduce_writes_figures_and_an_index(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     status = main(["reproduce", "chapter3", "--out", str(tmp_path), "--only", "fig3-6"])
     assert status == 0
+    out, err = capsys.readouterr()  # progress on stderr, the closing summary on stdout
+    assert "[1/1] Fig. 3.4, 3.6: running fig3-6 (1 start)" in err
+    assert "[1/1] Fig. 3.4, 3.6: done in " in err and "1/1 run reached the target" in err
+    (summary,) = out.splitlines()
+    assert summary.startswith("reproduce chapter3: 1 figure job done, ")
+    assert summary.endswith("every run reached the target")
     index = json.loads((tmp_path / "index.json").read_text(encoding="utf-8"))
     (fig,) = index["figures"]
     assert fig["figure"] == "3.4, 3.6" and fig["all_reached"] and not fig["any_collision"]

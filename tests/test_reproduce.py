@@ -59,7 +59,8 @@ def test_reproduce_chapter5_fig5_3(tmp_path: Path) -> None:
     assert not (tmp_path / "fig5-3" / "fig5-3-regions.png").exists()
     # a 3D scenario has no animation: said, not failed
     assert any("no animation for fig5-3" in line for line in lines)
-    assert any(line.startswith("Fig. 5.3: running fig5-3") for line in lines)
+    assert "[1/1] Fig. 5.3: running fig5-3 (1 start)" in lines
+    assert any(line.startswith("[1/1] Fig. 5.3: done in ") for line in lines)
 
 
 # -- chapter 4 --------------------------------------------------------------------------------
@@ -120,4 +121,4 @@ def test_reproduce_chapter4_fig4_7(tmp_path: Path) -> None:
         assert Path(f).stat().st_size > 10_000, f
     # the ring wedges between the fused obstacles at several places
     assert fig["extras"]["virtual_ring"]["ring_positions_with_several_contacts"] >= 3
-    assert any(line.startswith("Fig. 4.7: running fig4-7-map") for line in lines)
+    assert any(line.startswith("[1/1] Fig. 4.7: running fig4-7-map") for line in lines)

@@ -345,6 +345,24 @@ def test_self_intersection_in_our_words() -> None:
     assert err.key == "obstacles[0].polygon"
     assert "edge 0 (vertex 0 to vertex 1) meets edge 2 (vertex 2 to vertex 3)" in err.rule
     assert "Self-intersection" not in err.rule and "[" not in err.rule
+    assert "crosses or touches itself near (-4, 0):" in err.rule  # where the edges cross
+
+
+def test_touching_polygon_names_the_point() -> None:
+    """A vertex on a non-adjacent edge (GEOS: "Ring Self-intersection[1 0]")."""
+    touching = [[-6.0, -2.0], [-2.0, -2.0], [-2.0, 2.0], [-4.0, -2.0]]
+    err = refusal(changed("u-trap", set_in("obstacles", 0, "polygon", value=touching)))
+    assert "near (-4, -2)" in err.rule and "Self-intersection" not in err.rule
+
+
+def test_geometry_polygon_refuses_in_our_words() -> None:
+    """The library's own Polygon (used from Python, not through a file)."""
+    from hybridnav.geometry import Polygon
+
+    with pytest.raises(ValueError) as info:
+        Polygon([(3.0, -3.0), (5.0, -3.0), (3.0, -1.0), (5.0, -1.0)])
+    assert "crosses or touches itself near (4, -2)" in str(info.value)
+    assert "Self-intersection" not in str(info.value) and "[" not in str(info.value)
 
 
 # ---------------------------------------------------------- the guards behind the loader

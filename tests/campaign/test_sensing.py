@@ -152,7 +152,6 @@ def test_run_seeds_are_derived_from_the_seed_and_the_run() -> None:
 def test_a_lidar_run_drops_beams_and_is_reproducible() -> None:
     """The campaign's dropout reaches the simulated LiDAR of the run's perception (the
     one hybridnav run builds), and a run is the same every time."""
-    from dataclasses import replace
 
     from hybridnav.assembly import perception_for
     from hybridnav.control.registry import family
@@ -164,7 +163,7 @@ def test_a_lidar_run_drops_beams_and_is_reproducible() -> None:
         g, ctrl = c.groups[0], c.controllers[0]
         world, starts = world_and_starts(g, 0)
         scn = run_scenario_of(c, g, ctrl, world, starts[0], 0, 0)
-        scn = replace(scn, safety_margin=loader_check(scn))
+        scn = loader_check(scn)
         fam = family(ctrl.type)
         params = fam.params_for_start(
             world,

@@ -73,7 +73,9 @@ def test_markdown_json_and_figures(tiny: Campaign, tiny_dir: Path, tmp_path: Pat
     back = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
     assert back["by_group"][0]["runs"] == s["by_group"][0]["runs"]
     assert {p.name for p in paths} == {"summary.md", "summary.json"}
-    assert representative_world(t, tiny) == ("disks", 0)  # the map group
+    failed = ~t["reached"].astype(bool)
+    if not failed.any():
+        assert representative_world(t, tiny) == ("disks", 0)  # the map group
     for fig in (
         plot_outcomes(s),
         plot_distributions(t, s, "clearance"),
@@ -96,3 +98,19 @@ def test_write_report_in_the_campaign_directory(tiny: Campaign, tiny_dir: Path) 
     summary, written = write_report(tiny, tiny_dir, plots=False)
     assert [p.name for p in written] == ["summary.md", "summary.json"]
     assert summary["fingerprint"] == tiny.fingerprint
+
+
+def test_the_stall_map_shows_the_world_where_runs_failed(tiny: Campaign, tiny_dir: Path) -> None:
+    """A world where runs did not arrive is drawn, not the map group's world 0 where
+    every controller arrived (the convex2d-small report's mistake)."""
+    t = dict(campaign_rows(tiny, tiny_dir))
+    g = next(g for g in tiny.groups if g.dimension == 2 and g.count > 1)
+    reached = np.ones_like(t["reached"], dtype=bool)
+    where = (t["world_group"] == g.name) & (t["world_index"] == g.count - 1)
+    assert where.any()
+    reached[np.flatnonzero(where)[:2]] = False
+    t["reached"] = reached
+    assert representative_world(t, tiny) == (g.name, g.count - 1)
+    t["reached"] = np.ones_like(reached)
+    first_map = next(g.name for g in tiny.groups if g.role == "map" and g.dimension == 2)
+    assert representative_world(t, tiny) == (first_map, 0)  # all arrived: the map world

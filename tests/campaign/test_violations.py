@@ -182,3 +182,29 @@ def test_a_row_with_dropped_beams_reruns_bit_for_bit(
         t["min_clearance"][0],
         t["steps"][0],
     )
+
+
+def test_any_row_as_a_scenario_file_reruns_the_row(
+    tiny_dir: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """`hybridnav campaign SPEC --out DIR --row ID` prints a file that `hybridnav run`
+    takes and that reruns the row: the same status, jumps and clearance."""
+    from hybridnav.campaign.violations import row_ids
+    from hybridnav.runner import run_scenario
+    from hybridnav.scenario import parse_scenario
+
+    spec = tiny_dir.parent / "tiny.yaml"
+    t = read_rows(tiny_dir)
+    ids = row_ids(t)
+    assert len(ids) == n_rows(t) == len(set(ids))
+    for i in (0, n_rows(t) - 1):
+        assert main(["campaign", str(spec), "--out", str(tiny_dir), "--row", ids[i]]) == 0
+        text = capsys.readouterr().out
+        run = run_scenario(parse_scenario(text, f"{ids[i]}.yaml")).runs[0]
+        assert run.status == t["status"][i] and run.jumps == int(t["jumps"][i])
+        assert run.min_clearance == pytest.approx(float(t["min_clearance"][i]), abs=1e-9)
+    assert main(["campaign", str(spec), "--out", str(tiny_dir), "--row", ids[0] + "x"]) == 2
+    err = capsys.readouterr().err
+    assert "no row" in err and "did you mean" in err and ids[0] in err
+    assert main(["campaign", str(spec), "--out", str(tmp_path / "none"), "--row", ids[0]]) == 2
+    assert "no campaign rows here" in capsys.readouterr().err

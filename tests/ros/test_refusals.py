@@ -303,6 +303,78 @@ def test_minus_inf_straight_ahead_stops_the_advance(rosmsg):
         nav.on_scan(rosmsg.scan(1.0, r, range_min=0.0, range_max=3.5), 1.0)
 
 
+# REP 117, each special value on its own: one beam straight ahead (bearing 0) of an
+# otherwise empty 360° scan (range_min 0.12 < ra 0.135, range_max 3.5)
+
+AHEAD = 180  # angle_min −π, 1° per beam
+
+
+def _one_beam(rosmsg, t, value):
+    r = [math.inf] * 360
+    r[AHEAD] = value
+    return rosmsg.scan(t, r, range_min=0.12, range_max=3.5)
+
+
+def test_rep117_plus_inf_is_no_return_within_range_max(rosmsg):
+    scan = scan_from_message(_one_beam(rosmsg, 0.0, math.inf), None)
+    assert np.isposinf(scan.ranges[AHEAD]) and not bool(scan.valid[AHEAD])  # no return
+    assert widest_gap(scan)[0] == pytest.approx(math.radians(1.0))  # but usable: no gap
+    nav = Navigator(NavigatorSettings())
+    nav.on_odometry(rosmsg.odom(1.0, -1.0, 0.0, 0.0), 1.0)
+    cmd = nav.on_scan(_one_beam(rosmsg, 1.0, math.inf), 1.0)
+    assert cmd is not None and cmd.status == "moving" and cmd.nu == pytest.approx(0.15)
+
+
+def test_rep117_minus_inf_is_an_obstacle_at_range_min(rosmsg):
+    scan = scan_from_message(_one_beam(rosmsg, 0.0, -math.inf), None)
+    assert scan.ranges[AHEAD] == pytest.approx(0.12) and bool(scan.valid[AHEAD])  # a return
+    assert scan.points([0.0, 0.0])[AHEAD] == pytest.approx([0.12, 0.0])  # ahead, at 0.12 m
+    # the same with below_range_min: invalid (that applies to finite ranges only)
+    inv = scan_from_message(_one_beam(rosmsg, 0.0, -math.inf), None, below_range_min="invalid")
+    assert bool(inv.valid[AHEAD])
+    nav = Navigator(NavigatorSettings())
+    nav.on_odometry(rosmsg.odom(1.0, -1.0, 0.0, 0.0), 1.0)
+    cmd = nav.on_scan(_one_beam(rosmsg, 1.0, -math.inf), 1.0)
+    assert cmd is not None and cmd.nu < 1e-3  # too close ahead: no advance
+
+
+def test_rep117_nan_is_an_invalid_measurement(rosmsg):
+    scan = scan_from_message(_one_beam(rosmsg, 0.0, math.nan), None)
+    assert np.isnan(scan.ranges[AHEAD]) and not bool(scan.valid[AHEAD])
+    assert widest_gap(scan) == (pytest.approx(math.radians(2.0)), pytest.approx(0.0))
+    # one NaN beam is a 2° gap (< Δθ_max = 5.83°): used, and the robot drives on
+    nav = Navigator(NavigatorSettings())
+    nav.on_odometry(rosmsg.odom(1.0, -1.0, 0.0, 0.0), 1.0)
+    cmd = nav.on_scan(_one_beam(rosmsg, 1.0, math.nan), 1.0)
+    assert cmd is not None and cmd.nu == pytest.approx(0.15)
+    # NaN ahead over 7 beams is a gap of 8° > Δθ_max: refused, never read as free space
+    r = [math.inf] * 360
+    r[AHEAD - 3:AHEAD + 4] = [math.nan] * 7
+    with pytest.raises(BadMessage, match="invalid_sector"):
+        nav.on_scan(rosmsg.scan(1.1, r, range_min=0.12, range_max=3.5), 1.1)
+
+
+def test_rep117_values_in_a_real_float32_laserscan():
+    """The rclpy message stores float32: −inf still lands exactly at the (float32)
+    range_min and counts as a return."""
+    pytest.importorskip("sensor_msgs.msg", reason="the 'ros' extra is not installed",
+                        exc_type=ImportError)
+    from sensor_msgs.msg import LaserScan as LaserScanMsg
+
+    msg = LaserScanMsg()
+    msg.header.frame_id = "base_scan"
+    msg.angle_min, msg.angle_increment = -math.pi, 2 * math.pi / 360
+    msg.angle_max = msg.angle_min + 359 * msg.angle_increment
+    msg.range_min, msg.range_max = 0.12, 3.5
+    r = [1.0] * 360
+    r[0:4] = [math.inf, -math.inf, math.nan, 0.05]
+    msg.ranges = r
+    scan = scan_from_message(msg, "base_scan")
+    assert np.isposinf(scan.ranges[0]) and np.isnan(scan.ranges[2])
+    assert scan.ranges[1] == scan.ranges[3] == scan.range_min
+    assert scan.valid[1:4].tolist() == [True, False, True]
+
+
 # -- 4. stamps ahead of the clock -------------------------------------------------------------
 
 

@@ -18,7 +18,7 @@ from typing import IO, Any
 
 from hybridnav.errors import HybridnavError
 
-__all__ = ["campaign_command", "default_out_dir"]
+__all__ = ["campaign_command", "default_out_dir", "row_command"]
 
 
 def default_out_dir(name: str) -> Path:
@@ -133,3 +133,25 @@ def campaign_command(
     if unmet:
         say(f"{campaign.name}: expectations not met by {', '.join(dict.fromkeys(unmet))}")
     return 1 if errors or unmet else 0
+
+
+def row_command(
+    spec: str, *, out: str | None, rid: str, stdout: IO[str] | None = None
+) -> int:
+    """``hybridnav campaign SPEC --row ID``: print the scenario file of one row of the
+    campaign's rows in ``out`` (its default folder without ``--out``), so that
+    ``hybridnav run`` reruns the row and ``--out`` draws it."""
+    from hybridnav.campaign.spec import load_campaign
+    from hybridnav.campaign.store import read_rows
+    from hybridnav.campaign.violations import row_scenario_text
+
+    stdout = stdout if stdout is not None else sys.stdout
+    campaign = load_campaign(spec)
+    folder = Path(out) if out is not None else default_out_dir(campaign.name)
+    if not folder.is_dir():
+        raise HybridnavError(
+            f"{folder}: no campaign rows here; run `hybridnav campaign {spec} --out {folder}` "
+            "first"
+        )
+    stdout.write(row_scenario_text(campaign, read_rows(folder), rid))
+    return 0

@@ -166,13 +166,13 @@ def plot_distributions(t: Table, summary: Mapping[str, Any], metric: str) -> Fig
 
 
 def representative_world(t: Table, campaign: Campaign) -> tuple[str, int] | None:
-    """The 2D world the stall map shows: the first ``map`` group's world 0, else the
-    sample world where the most runs did not reach the target (None: no 2D world)."""
+    """The 2D world the stall map shows: the one where the most runs did not reach the
+    target (the first ``map`` group's on a tie), else, when every run arrived, the first
+    ``map`` group's world 0 (None: no 2D world)."""
     two_d = [g for g in campaign.groups if g.dimension == 2]
-    for g in two_d:
-        if g.role == "map":
-            return g.name, 0
-    best: tuple[int, str, int] | None = None
+    if not two_d:
+        return None
+    best: tuple[int, int, str, int] | None = None
     for g in two_d:
         rows = select(t, t["world_group"] == g.name)
         if rows["world_index"].size == 0:
@@ -180,11 +180,15 @@ def representative_world(t: Table, campaign: Campaign) -> tuple[str, int] | None
         failed = ~rows["reached"].astype(bool)
         counts = np.bincount(rows["world_index"][failed], minlength=g.count)
         j = int(np.argmax(counts))
-        if best is None or counts[j] > best[0]:
-            best = (int(counts[j]), g.name, j)
-    if best is None:
-        return (two_d[0].name, 0) if two_d else None
-    return best[1], best[2]
+        key = (int(counts[j]), 1 if g.role == "map" else 0, g.name, j)
+        if counts[j] > 0 and (best is None or key[:2] > best[:2]):
+            best = key
+    if best is not None:
+        return best[2], best[3]
+    for g in two_d:
+        if g.role == "map":
+            return g.name, 0
+    return two_d[0].name, 0
 
 
 def _draw_world(ax: Any, world: Any, extent: float, radius: float) -> None:
@@ -275,7 +279,7 @@ def write_plots(
     t: Table, summary: Mapping[str, Any], campaign: Campaign, out_dir: Path
 ) -> list[Path]:
     """Write success_rate.png, clearance.png, path_length.png and stall_map.png (the
-    first map group's world 0, else the representative world), and
+    world of :func:`representative_world`: where the most runs failed), and
     stall_map-<group>.png for every further 2D map group."""
     out_dir = Path(out_dir)
     written: list[Path] = []

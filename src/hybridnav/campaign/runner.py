@@ -18,7 +18,7 @@ import math
 import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -155,13 +155,13 @@ def run_one(campaign: Campaign, task: RunTask) -> dict[str, Any]:
         }
 
     try:
-        rs = loader_check(scenario)
+        kept = loader_check(scenario)
     except (ScenarioError, ParameterError) as e:
         row.update(status="rejected", message=str(e), **spent())
         return row
     try:
-        # as the loader does: the scenario's rs is the one its rules derived
-        res = run_as_scenario(replace(scenario, safety_margin=rs))
+        # as the loader does: rs, the keys it chose and the parameters its rules derived
+        res = run_as_scenario(kept)
         facts = RunFacts(
             status=res.status,
             controller_type=c.type,

@@ -76,7 +76,7 @@ def run_scenario_of(
     """The scenario of one run: start k of world j of ``group`` with ``controller``.
 
     ``safety_margin`` is the controller's rs as given (NaN when it takes its family's
-    default; :func:`loader_check` returns the rs it derives).
+    default; :func:`loader_check` returns the scenario with the rs it derives).
     """
     heading = start_heading_deg(campaign, group, j, k)
     unicycle = campaign.unicycle
@@ -109,19 +109,20 @@ def run_scenario_of(
     )
 
 
-def loader_check(scenario: Scenario) -> float:
+def loader_check(scenario: Scenario) -> Scenario:
     """The controller rules ``hybridnav run`` applies to a scenario when it loads it (the
     parameters for the start, the sampled-data period rule, the noise rule, the sensing
     radius, the LiDAR rules of the family, the unicycle band rule, the beam spacing): the
-    loader's own :func:`hybridnav.scenario.check_scenario`; returns rs.  Raises
-    :class:`~hybridnav.errors.ScenarioError` naming the scenario key, as the loader does;
-    the rules on the file's text and magnitudes are checked on each violating run's file
-    when it is written (:func:`hybridnav.campaign.violations.write_violations`).
+    loader's own :func:`hybridnav.scenario.checked_scenario`.  Returns the scenario as the
+    loader keeps it (the rs it derived, the keys it chose, every start's parameters), the
+    one the run then runs.  Raises :class:`~hybridnav.errors.ScenarioError` naming the
+    scenario key, as the loader does; the rules on the file's text and magnitudes are
+    checked on each violating run's file when it is written
+    (:func:`hybridnav.campaign.violations.write_violations`).
     """
-    from hybridnav.scenario import check_scenario
+    from hybridnav.scenario import checked_scenario
 
-    rs, _ = check_scenario(scenario)
-    return rs
+    return checked_scenario(scenario)
 
 
 def run_as_scenario(scenario: Scenario) -> RunResult:

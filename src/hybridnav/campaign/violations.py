@@ -47,7 +47,8 @@ def violating_rows(t: Table) -> list[int]:
 
 
 def violation_scenario(campaign: Campaign, t: Table, i: int) -> dict[str, Any]:
-    """The scenario file (a mapping) that reruns row i of the campaign's rows ``t``."""
+    """The scenario file (a mapping) that reruns row i of the campaign's rows ``t``
+    (any row, violating or not: :func:`row_scenario_text`)."""
     from hybridnav.campaign.plan import world_and_starts
     from hybridnav.campaign.scenarios import (
         run_scenario_of,
@@ -75,6 +76,13 @@ def violation_scenario(campaign: Campaign, t: Table, i: int) -> dict[str, Any]:
         start_heading_deg(campaign, g, j, k),
         campaign.sensing.dropout,
         description=text,
+    )
+
+
+def scenario_yaml(doc: dict[str, Any]) -> str:
+    """A scenario mapping as the YAML text of a file (keys in their order, flow lists)."""
+    return str(
+        yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
     )
 
 
@@ -112,9 +120,7 @@ def write_violations(campaign: Campaign, t: Table, out_dir: Path) -> list[Path]:
             path.write_text(f"no scenario file for this row: {e}\n", encoding="utf-8")
         else:
             path = folder / f"{rid}.yaml"
-            text = yaml.safe_dump(
-                doc, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None
-            )
+            text = scenario_yaml(doc)
             path.write_text(text, encoding="utf-8")
             try:  # the file must be one `hybridnav run` accepts
                 parse_scenario(text, str(path))
@@ -124,3 +130,50 @@ def write_violations(campaign: Campaign, t: Table, out_dir: Path) -> list[Path]:
                 written.append(note)
         written.append(path)
     return written
+
+
+def row_ids(t: Table) -> list[str]:
+    """The id of every row (:func:`~hybridnav.campaign.scenarios.row_id`), in table order."""
+    from hybridnav.campaign.scenarios import row_id
+
+    return [
+        row_id(
+            str(t["world_group"][i]),
+            int(t["world_index"][i]),
+            int(t["start_index"][i]),
+            str(t["controller"][i]),
+        )
+        for i in range(n_rows(t))
+    ]
+
+
+def row_scenario_text(campaign: Campaign, t: Table, rid: str) -> str:
+    """The scenario file, as YAML text, that reruns the row ``rid`` of the rows ``t``:
+    ``hybridnav run`` or ``hybridnav run --out DIR`` (figures) takes it as it is.
+
+    Raises :class:`~hybridnav.errors.HybridnavError` for an id that is not a row (with the
+    closest ids), or a row whose world has no scenario-file form.
+    """
+    import difflib
+
+    from hybridnav.errors import HybridnavError, ScenarioError
+    from hybridnav.scenario import parse_scenario
+
+    ids = row_ids(t)
+    if rid not in ids:
+        near = difflib.get_close_matches(rid, ids, n=3, cutoff=0.6)
+        hint = f"; did you mean {', '.join(near)}?" if near else ""
+        raise HybridnavError(
+            f"no row {rid!r} in campaign {campaign.name} ({len(ids)} rows, ids "
+            f"<group>-w<world>-s<start>-<controller>){hint}"
+        )
+    try:
+        doc = violation_scenario(campaign, t, ids.index(rid))
+    except ValueError as e:
+        raise HybridnavError(f"row {rid}: no scenario file for it: {e}") from None
+    text = scenario_yaml(doc)
+    try:  # the file must be one `hybridnav run` accepts
+        parse_scenario(text, f"{rid}.yaml")
+    except ScenarioError as e:
+        raise HybridnavError(f"row {rid}: hybridnav run would refuse its scenario: {e}") from None
+    return text

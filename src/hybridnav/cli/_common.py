@@ -25,7 +25,6 @@ EXIT_INVALID = 2
 _log = logging.getLogger("hybridnav.cli")
 
 
-
 def _jsonable(obj: Any) -> Any:
     """Plain JSON values: numpy scalars and arrays, tuples, paths; NaN and ±inf -> null.
 
@@ -99,27 +98,47 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], right: Sequenc
     return "\n".join(out)
 
 
+def _runs_bar_class() -> Any:
+    """A tqdm class whose bar format can show ``{runs_done}/{runs_total}``: the counts of
+    whole runs (the runner reports fractions of a run; "1.0/14.0 runs" reads badly)."""
+    from tqdm import tqdm
+
+    class _RunsBar(tqdm):
+        @property
+        def format_dict(self) -> dict[str, Any]:
+            d = dict(super().format_dict)
+            total = d.get("total")
+            d["runs_done"] = int(d.get("n") or 0)
+            d["runs_total"] = "?" if total is None else int(total)
+            return d
+
+    return _RunsBar
+
+
 class _Progress:
     """A tqdm bar on standard error fed by the runner's ``progress(done, total)`` calls.
 
-    ``delay=1.0``: runs shorter than a second show no bar at all.
+    ``delay=1.0``: runs shorter than a second show no bar at all.  The bar fills with the
+    fractions of a run; the counts it shows are whole runs (``3/14 runs``).
     """
 
     def __init__(self, enabled: bool, desc: str) -> None:
         self._bar: Any = None
         if enabled:
-            from tqdm import tqdm
-
-            self._bar = tqdm(
+            self._bar = _runs_bar_class()(
                 total=None,
                 desc=desc,
                 delay=1.0,
                 file=sys.stderr,
                 leave=False,
                 dynamic_ncols=True,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total_fmt} runs "
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {runs_done}/{runs_total} runs "
                 "[{elapsed}<{remaining}]",
             )
+
+    def text(self) -> str:
+        """What the bar shows now ('' when disabled)."""
+        return "" if self._bar is None else str(self._bar)
 
     def __call__(self, done: float, total: float) -> None:
         bar = self._bar

@@ -7,8 +7,10 @@ from typing import Any
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
-    from hybridnav.campaign.command import campaign_command
+    from hybridnav.campaign.command import campaign_command, row_command
 
+    if args.row is not None:
+        return row_command(args.spec, out=args.out, rid=args.row)
     return campaign_command(
         args.spec,
         out=args.out,
@@ -54,6 +56,13 @@ def add_parser(sub: Any, scen_help: str) -> None:
         "resumed campaign keeps its format)",
     )
     p_camp.add_argument("--no-plots", action="store_true", help="write no figures")
+    p_camp.add_argument(
+        "--row",
+        metavar="ID",
+        help="print the scenario file of one row of the rows in --out (its id "
+        "<group>-w<world>-s<start>-<controller>, as in the violations/ files) instead of "
+        "running; `hybridnav run FILE --out DIR` reruns and draws it",
+    )
     p_camp.add_argument("--json", action="store_true", help="print the summary as JSON")
     p_camp.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no log")
     p_camp.set_defaults(func=_cmd_campaign)

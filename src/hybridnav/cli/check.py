@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 from collections.abc import Mapping
 from typing import IO, TYPE_CHECKING, Any
 
@@ -59,32 +60,96 @@ def _scenario_summary(scenario: Scenario) -> dict[str, Any]:
     }
 
 
+def _plural(n: int, word: str) -> str:
+    """``1 obstacle``, ``3 obstacles``."""
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+_SHOWN_ABOVE = frozenset({"controller", "obstacles", "bounded_workspace", "r"})
+"""Report keys the summary lines already say (left out of "derived:")."""
+
+_LABELS: Mapping[str, str] = {
+    "r_bar": "r̄ (Assumptions 3.1, 5.1)",
+    "rs_bar": "r̄s, the largest admissible rs ((3.1), (5.2))",
+    "target_clearance": "d(0, O_W), from the target to the obstacles and the workspace boundary",
+    "target_distance_modified": "distance from the target to the modified obstacles",
+    "epsilon_h": "ε_h, the largest admissible ε",
+    "modified_obstacles": "modified obstacles of M(O_W, α) (4.4)",
+    "admissibility": "admissibility of α",
+    "assumption_4_1": "Assumption 4.1 holds",
+    "w_ra_components": "connected components of W_ra",
+    "lemma_4_3_w_alpha_connected": "Lemma 4.3: W_α is connected",
+    "w_alpha_components": "connected components of W_α",
+    "lemma_4_3_target_condition": "Lemma 4.3: the target condition holds",
+    "d(0, W_alpha)": "distance from the target to W_α",
+    "alpha - ra": "α − ra",
+    "assumption_4_2": "Assumption 4.2 holds",
+    "largest_admissible_alpha": "largest admissible α",
+    "largest_admissible_alpha_resolution": "largest admissible α found to within",
+    "ranges": "admissible ranges",
+    "values": "values used",
+    "landing_margin": "τ, the landing margin (open landing set)",
+}
+"""Report keys in the thesis's words for the human output (``--json`` keeps the keys)."""
+
+_PER_START = frozenset({"epsilon", "s", "k_rep", "gain"})
+"""Top-level report keys that hold one value per start."""
+
+
+def _derived_lines(report: Mapping[str, Any]) -> list[tuple[str, Any]]:
+    """The report's entries for "derived:", with the reshaping's bookkeeping (which file
+    obstacles each modified obstacle is made of) said in words."""
+    out: list[tuple[str, Any]] = []
+    for k, v in report.items():
+        if k in _SHOWN_ABOVE:
+            continue
+        if k == "closest_pair":
+            text = "-" if not v else f"{v[0]} and {v[1]}, {_fmt(v[2])} apart"
+            out.append(("closest pair of obstacles", text))
+        elif k == "modified_members":
+            made_of = {
+                f"modified obstacle {n + 1}": ", ".join(f"obstacles[{i}]" for i in members)
+                for n, members in enumerate(v)
+            }
+            out.append(("modified obstacles made of", made_of))
+        elif k == "fused_with_wall":
+            fused = ", ".join(f"obstacles[{i}]" for i in v) if v else "none"
+            out.append(("obstacles fused with the workspace boundary", fused))
+        elif k in _PER_START:
+            out.append((f"{k}, per start", v))
+        else:
+            out.append((k, v))
+    return out
+
+
 def _print_report(summary: Mapping[str, Any], report: Mapping[str, Any], out: IO[str]) -> None:
     print(f"{summary['scenario']}: valid", file=out)
     if summary.get("description"):
-        print(f"  {summary['description']}", file=out)
+        for line in textwrap.wrap(summary["description"], 98):
+            print(f"  {line}", file=out)
     robot = summary["robot"]
     print(
         f"  dimension {summary['dimension']}, target {_fmt(summary['target'])}, "
-        f"{summary['obstacles']} obstacles, "
+        f"{_plural(summary['obstacles'], 'obstacle')}, "
         f"{'bounded' if summary['bounded_workspace'] else 'unbounded'} workspace",
         file=out,
     )
     print(
         f"  robot radius {_fmt(robot['radius'])}, model {robot['model']}, "
-        f"{len(robot['starts'])} start{'s' if len(robot['starts']) != 1 else ''}",
+        f"{_plural(len(robot['starts']), 'start')}",
         file=out,
     )
     print(f"  controller {summary['controller']['type']}", file=out)
     print("derived:", file=out)
-    _print_mapping(report, out, indent=2)
+    _print_mapping(dict(_derived_lines(report)), out, indent=2)
 
 
 def _print_mapping(m: Mapping[str, Any], out: IO[str], indent: int) -> None:
     pad = " " * indent
     for k, v in m.items():
+        label = _LABELS.get(k, k)
         if isinstance(v, Mapping):
-            print(f"{pad}{k}:", file=out)
+            print(f"{pad}{label}:", file=out)
             _print_mapping(v, out, indent + 2)
         elif (
             isinstance(v, (list, tuple))
@@ -92,13 +157,13 @@ def _print_mapping(m: Mapping[str, Any], out: IO[str], indent: int) -> None:
             and k in ("safety_margin", "gamma", "gamma_s", "gamma_a", "kappa")
             and indent > 2
         ):
-            print(f"{pad}{k}: ({_fmt(v[0])}, {_fmt(v[1])})", file=out)
+            print(f"{pad}{label}: ({_fmt(v[0])}, {_fmt(v[1])})", file=out)
         elif isinstance(v, (list, tuple)) and v and isinstance(v[0], (list, tuple)):
-            print(f"{pad}{k}:", file=out)
+            print(f"{pad}{label}:", file=out)
             for i, item in enumerate(v):
                 print(f"{pad}  [{i}] {_fmt(item)}", file=out)
         else:
-            print(f"{pad}{k}: {_fmt(v)}", file=out)
+            print(f"{pad}{label}: {_fmt(v)}", file=out)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:

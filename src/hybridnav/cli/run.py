@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -48,6 +49,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out_dir = Path(args.out) if args.out is not None else None
     if out_dir is not None:  # fail before the runs, not after them
         out_dir.mkdir(parents=True, exist_ok=True)
+    paths_dir = Path(args.save_paths) if args.save_paths is not None else None
+    if paths_dir is not None:
+        paths_dir.mkdir(parents=True, exist_ok=True)
     mcap_path = _mcap_target(args.mcap, scenario) if args.mcap is not None else None
     show_bar = not args.quiet and not (args.json and not sys.stderr.isatty())
     progress = _Progress(show_bar, scenario.name)
@@ -60,6 +64,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise _as_scenario_error(e, label) from None
     status = EXIT_OK if result.all_ok else EXIT_FAILED_RUN
     result_json = result.to_json_dict()
+    if paths_dir is not None:
+        result_json["paths"] = _write_paths(scenario, result, paths_dir)
     try:
         if args.json:
             _dump_json(result_json, sys.stdout)
@@ -67,6 +73,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
             print(_summary(result_json), flush=True)
     except BrokenPipeError:  # the reader went away; the figures and the status still count
         _silence_stdout()
+    if paths_dir is not None:
+        try:
+            for p in result_json["paths"]:
+                print(f"wrote {p}", file=sys.stderr if args.json else sys.stdout, flush=True)
+        except BrokenPipeError:
+            _silence_stdout()
     if out_dir is not None:
         log = sys.stderr if args.json else sys.stdout
         try:
@@ -80,7 +92,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         write_scenario_mcap(mcap_path, scenario, result)
         print(f"wrote {mcap_path}", file=sys.stderr if args.json else sys.stdout, flush=True)
+    if out_dir is None and not args.json and not args.quiet:
+        print(_NO_OUT_HINT.format(name=shlex.quote(args.scenario)), file=sys.stderr, flush=True)
     return status
+
+
+_NO_OUT_HINT = (
+    "hint: no figures were written; to get them: hybridnav run {name} --out DIR"
+)
+"""One line on standard error after a run without ``--out`` (not with --json or --quiet)."""
 
 
 def _mcap_target(path: str, scenario: Scenario) -> Path:
@@ -119,6 +139,14 @@ def _write_animation(scenario: Scenario, result: Any, out_dir: Path, log: IO[str
     print(f"wrote {path}", file=log)
 
 
+def _write_paths(scenario: Scenario, result: Any, paths_dir: Path) -> list[str]:
+    """``--save-paths DIR``: one CSV per run, user frame (:mod:`hybridnav.paths`); the
+    files, for the JSON result's ``paths``."""
+    from hybridnav.paths import write_paths
+
+    return [str(p) for p in write_paths(result, paths_dir, scenario.target)]
+
+
 def _write_figures(scenario: Scenario, result: Any, out_dir: Path, log: IO[str]) -> None:
     from hybridnav.viz import write_run_figures
 
@@ -154,5 +182,11 @@ def add_parser(sub: Any, scen_help: str) -> None:
         help="also write the runs to FILE as an MCAP log (2D; the 'log' extra): LaserScan "
         "(synthesised from the world), Odometry, TF, Twist and the controller's state, "
         "ROS 2 CDR, for Foxglove or rosbags",
+    )
+    p_run.add_argument(
+        "--save-paths",
+        metavar="DIR",
+        help="write each run's path to DIR/<scenario>-<i>.csv (columns t, j, x, y[, z], "
+        "mode, plus theta for a unicycle; user frame; one row per step and per jump)",
     )
     p_run.set_defaults(func=_cmd_run)

@@ -39,7 +39,7 @@ from hybridnav.control.common import (
     jump_settings,
 )
 from hybridnav.control.family import ControllerFamily
-from hybridnav.control.keys import Key, check_unique, key_names
+from hybridnav.control.keys import UNICYCLE_LAYERS, Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.hybrid.solver import SolverConfig
 from hybridnav.perception.base import Observation
@@ -423,7 +423,8 @@ KEYS = check_unique(
             "gamma",
             "γ",
             "positive",
-            default="min((r̄s − rs)/2, max(2ra, 0.5))",
+            default="min((r̄s − rs)/2, max(2ra, 0.5))"
+            + UNICYCLE_LAYERS,
             rule="0 < γ < r̄s − rs",
             meaning="the width of the band round D_ra(O_i) where avoidance may run (§3.3.2)",
             unit="m",
@@ -432,7 +433,8 @@ KEYS = check_unique(
             "gamma_s",
             "γs",
             "positive",
-            default="γ/2",
+            default="γ/2"
+            + UNICYCLE_LAYERS,
             rule="0 < γs < γ",
             meaning="the landing layer: move-to-target jumps to avoidance within ra + γs",
             unit="m",

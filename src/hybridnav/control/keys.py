@@ -95,3 +95,11 @@ def info_row(k: Key) -> dict[str, Any]:
     if k.choices:
         row["choices"] = list(k.choices)
     return row
+
+
+UNICYCLE_LAYERS = (
+    "; with `model: unicycle`, where that fails the unicycle's layer rule: the first γ, γs "
+    "of the loader's grid that passes (docs/scenario-format.md)"
+)
+"""Added to the default rule of γ and γs of the families a unicycle drives
+(:func:`hybridnav.scenario.load.unicycle_layers`)."""

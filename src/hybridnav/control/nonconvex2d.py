@@ -70,7 +70,7 @@ from hybridnav.control.common import (
     jump_settings,
 )
 from hybridnav.control.family import ControllerFamily
-from hybridnav.control.keys import Key, check_unique, key_names
+from hybridnav.control.keys import UNICYCLE_LAYERS, Key, check_unique, key_names
 from hybridnav.errors import ParameterError
 from hybridnav.geometry.reshaping import ReshapedWorld, reshape
 from hybridnav.hybrid.solver import SolverConfig
@@ -901,7 +901,8 @@ KEYS = check_unique(
             "gamma",
             "γ",
             "positive",
-            default="(α − ra)/2",
+            default="(α − ra)/2"
+            + UNICYCLE_LAYERS,
             rule="0 < γ < α − ra",
             meaning="the width of the band round D_ra(O^M) where avoidance may run",
             unit="m",
@@ -910,7 +911,8 @@ KEYS = check_unique(
             "gamma_s",
             "γs",
             "positive",
-            default="γ/2, or β − ra when `beta` is given",
+            default="γ/2, or β − ra when `beta` is given"
+            + UNICYCLE_LAYERS,
             rule="0 < γs < γ",
             meaning="the landing layer",
             unit="m",

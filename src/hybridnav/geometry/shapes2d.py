@@ -15,6 +15,7 @@ dilations, never to answer the exact queries.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import TypeAlias
 
@@ -175,6 +176,21 @@ class _Obstacle:
 # ----------------------------------------------------------------------------------
 
 
+_GEOS_POINT = re.compile(r"\[\s*(\S+)\s+(\S+)\s*\]")
+
+
+def _not_simple(ring: shapely.Polygon) -> str:
+    """Why a polygon is refused, in our words: GEOS's "Self-intersection[4 -3]" becomes
+    "the boundary crosses itself near (4, -3)"."""
+    reason = explain_validity(ring)
+    m = _GEOS_POINT.search(reason)
+    where = f" near ({float(m.group(1)) + 0.0:.4g}, {float(m.group(2)) + 0.0:.4g})" if m else ""
+    return (
+        f"polygon must be simple: the boundary crosses or touches itself{where} (list the "
+        "vertices in order round the boundary, with no edge meeting another)"
+    )
+
+
 @dataclass(frozen=True, init=False)
 class Polygon(_Obstacle):
     """A simple polygon O (convex or not), stored counter-clockwise.
@@ -195,9 +211,7 @@ class Polygon(_Obstacle):
         v = np.array(self.vertices, dtype=np.float64)
         ring = shapely.Polygon(v)
         if not ring.is_valid or not ring.exterior.is_simple:
-            raise ValueError(
-                "polygon must be simple (no self-intersection): " + explain_validity(ring)
-            )
+            raise ValueError(_not_simple(ring))
         area = _signed_area(v)
         if area == 0.0 or ring.area <= 0.0:
             raise ValueError("polygon must have non-zero area")

@@ -14,6 +14,7 @@ comparisons with the baselines (Figs. 1.1, 1.3, 1.5, 3.10, 3.11), see
 from __future__ import annotations
 
 import json
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -65,14 +66,19 @@ def reproduce(
         jobs = tuple(j for j in jobs if j.scenario in set(only))
     out_dir.mkdir(parents=True, exist_ok=True)
     index: dict[str, Any] = {"chapter": chapter, "figures": []}
-    for job in jobs:
+    for i, job in enumerate(jobs, 1):
+        tag = f"[{i}/{len(jobs)}]"
+        began = time.perf_counter()
         if job.writer is not None:
             from hybridnav.reproduce.comparison import comparison_job
 
+            log(f"{tag} Fig. {job.figure}: {job.scenario} and {len(job.compare)} compared")
             index["figures"].append(comparison_job(job, out_dir / job.scenario, log))
+            log(_job_done(tag, job, index["figures"][-1], time.perf_counter() - began))
             continue
         scenario = load_scenario(job.scenario)
-        log(f"Fig. {job.figure}: running {job.scenario} ({len(scenario.starts)} starts)")
+        n = len(scenario.starts)
+        log(f"{tag} Fig. {job.figure}: running {job.scenario} ({n} start{'s' * (n != 1)})")
         result = run_scenario(scenario)
         folder = out_dir / job.scenario
         files = [str(p) for p in write_run_figures(scenario, result, folder)]
@@ -129,8 +135,20 @@ def reproduce(
         if scenario.dimension == 3:
             # how far ‖x‖ ever climbs above its earlier minimum (0: never increases)
             index["figures"][-1]["norm_rise"] = max(norm_rise(r) for r in result.runs)
+        log(_job_done(tag, job, index["figures"][-1], time.perf_counter() - began))
     (out_dir / "index.json").write_text(json.dumps(index, indent=2) + "\n", encoding="utf-8")
     return index
+
+
+def _job_done(tag: str, job: FigureJob, entry: dict[str, Any], seconds: float) -> str:
+    """The progress line closing one job: its time, files and runs."""
+    runs = entry.get("runs", [])
+    reached = sum(1 for r in runs if r.get("status") == "reached")
+    files = len(entry.get("files", []))
+    return (
+        f"{tag} Fig. {job.figure}: done in {seconds:.1f} s, {files} file{'s' * (files != 1)}, "
+        f"{reached}/{len(runs)} run{'s' * (len(runs) != 1)} reached the target"
+    )
 
 
 def _has_ffmpeg() -> bool:

@@ -7,7 +7,8 @@ rclpy): the node's parameters (declared once), its logic, message checks, scan/p
 pairing, the simulated plant and the malformed scans of the ROS soak.
 :mod:`hybridnav.ros.node` and :mod:`hybridnav.ros.sim_node` import rclpy.  :func:`main`
 is the ``hybridnav-ros-node`` entry point: the node, or a one-line error naming the extra
-when rclpy is missing.
+when rclpy is missing; :func:`sim_main` is ``hybridnav-ros-sim``, the simulator node as a
+command (:mod:`hybridnav.ros.sim_cli`).
 """
 
 from __future__ import annotations
@@ -16,9 +17,9 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-__all__ = ["INSTALL_HINT", "main"]
+from hybridnav.ros._extra import INSTALL_HINT
 
-INSTALL_HINT = "pip install 'hybridnav[ros]'"
+__all__ = ["INSTALL_HINT", "main", "sim_main"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -34,3 +35,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 2
     return node.main(argv)
+
+
+def sim_main(argv: Sequence[str] | None = None) -> int:
+    """Run the simulator node (:func:`hybridnav.ros.sim_cli.main`, ``hybridnav-ros-sim``)."""
+    from hybridnav.ros.sim_cli import main as run
+
+    return run(argv)

@@ -50,6 +50,7 @@ from hybridnav.errors import ParameterError
 from hybridnav.ros.messages import BadMessage, goal_from_pose_stamped
 from hybridnav.ros.navigator import Command, Navigator
 from hybridnav.ros.parameters import NavigatorSettings, node_parameters
+from hybridnav.ros.params_files import params_files, unapplied_files
 
 __all__ = ["HybridnavNode", "main"]
 
@@ -66,8 +67,15 @@ def _coerce(default: Any, value: Any) -> Any:
 class HybridnavNode(Node):
     """LaserScan + Odometry → Twist through :class:`Navigator` (module docstring)."""
 
-    def __init__(self, node_name: str = "hybridnav", **kwargs: Any) -> None:
+    def __init__(
+        self, node_name: str = "hybridnav", *, command_line: Sequence[str] = (), **kwargs: Any
+    ) -> None:
         super().__init__(node_name, **kwargs)
+        self.unapplied_params_files = self._unapplied_params_files(
+            [*command_line, *(kwargs.get("cli_args") or ())]
+        )
+        """The ``--params-file`` files of ``command_line`` (the process's arguments, as
+        main passes them) and ``cli_args`` none of whose values reached this node."""
         values: dict[str, Any] = {}
         for p in node_parameters():
             self.declare_parameter(
@@ -112,6 +120,25 @@ class HybridnavNode(Node):
             f"hybridnav: chapter-4 controller, ra = {params.ra:g}, α = {params.alpha:g}, "
             f"goal ({s.goal_x:g}, {s.goal_y:g}) in {s.odom_frame!r}, scans in {s.scan_frame!r}"
         )
+
+    def _unapplied_params_files(self, argv: Sequence[str]) -> list[str]:
+        """Warn about each parameters file that set nothing on this node: its sections
+        are keyed by names that do not match the node's full name (a namespaced node
+        ignores ``hybridnav:``).  rclpy's own record of the values it handed the node
+        (``_parameter_overrides``) is the truth; without it, no check."""
+        applied = getattr(self, "_parameter_overrides", None)
+        if not isinstance(applied, dict):
+            return []
+        bad = unapplied_files(params_files(argv), applied)
+        for path, names in bad:
+            shown = ", ".join(sorted(names)[:4]) + (", ..." if len(names) > 4 else "")
+            self.get_logger().warning(
+                f"the parameters file {path} sets {shown} but none of it reached this node "
+                f"{self.get_fully_qualified_name()!r}: a section keyed by the plain node name "
+                "applies only to a node in the root namespace; key it '/**:' (any node, any "
+                f"namespace) or '{self.get_fully_qualified_name()}:' (docs/ros2.md)"
+            )
+        return [path for path, _ in bad]
 
     # -- clock -------------------------------------------------------------------------------
 
@@ -289,7 +316,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
     try:
-        node = HybridnavNode()
+        node = HybridnavNode(command_line=list(argv) if argv is not None else sys.argv)
     except ValueError as e:
         print(e, file=sys.stderr, flush=True)
         rclpy.try_shutdown()

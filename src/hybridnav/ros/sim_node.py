@@ -3,15 +3,18 @@
 It publishes ``/clock`` (rosgraph_msgs/Clock: run the other nodes with
 ``use_sim_time:=true``), ``odom`` (nav_msgs/Odometry) and ``scan``
 (sensor_msgs/LaserScan) and applies what arrives on ``cmd_vel``
-(geometry_msgs/Twist).  It runs in **lock step**: time advances by ``dt`` per step, and
-after each scan the simulator spins until the controller has answered that scan (a
-command for its stamp, or a refusal, reported on ``~/state``; at most ``wait_s`` of wall
-time), so a run is as fast as the controller answers and does not depend on the
-machine's load.  An odometry message is published at each scan's stamp (before it), so
-the controller can always pair the scan with a pose.
+(geometry_msgs/Twist).  :meth:`~SimulatorNode.run` is **lock step**: time advances by
+``dt`` per step, and after each scan the simulator spins until the controller has
+answered that scan (a command for its stamp, or a refusal, reported on ``~/state``; at
+most ``wait_s`` of wall time), so a run is as fast as the controller answers and does
+not depend on the machine's load.  An odometry message is published at each scan's
+stamp (before it), so the controller can always pair the scan with a pose.
 
 :meth:`SimulatorNode.run` drives one run and returns a :class:`SimRun`;
 ``scan_filter`` lets a test replace or drop scans (bad messages, a LiDAR that stops).
+:meth:`SimulatorNode.run_real_time` is the free-running loop of the
+``hybridnav-ros-sim`` command (:mod:`hybridnav.ros.sim_cli`): simulated time at a fixed
+multiple of the wall clock, waiting for no one, as a robot does.
 """
 
 from __future__ import annotations
@@ -106,8 +109,11 @@ class SimulatorNode(Node):
         controller_ns: str = "/hybridnav",
         node_name: str = "hybridnav_sim",
         stamped_cmd_vel: bool = False,
+        clock_offset: float = 0.0,
     ) -> None:
         super().__init__(node_name)
+        if not math.isfinite(clock_offset):
+            raise ValueError(f"clock_offset must be finite, got {clock_offset!r}")
         for name, v in (("dt", dt), ("scan_rate", scan_rate), ("odom_rate", odom_rate)):
             if not (v > 0.0 and math.isfinite(v)):
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
@@ -119,9 +125,14 @@ class SimulatorNode(Node):
         self.odom_frame = odom_frame
         self.base_frame = base_frame
         self.scan_frame = scan_frame
+        self.clock_offset = float(clock_offset)
+        """Added to the robot's time t in every stamp and on ``/clock`` (the command
+        passes the wall-clock time at start, so that stamps read as "now" to a node
+        that does not use simulated time)."""
         self._clock_pub = self.create_publisher(Clock, "/clock", 10)
         self._odom_pub = self.create_publisher(Odometry, "odom", 10)
         self._scan_pub = self.create_publisher(LaserScanMsg, "scan", 10)
+        self.cmd_vel_topic = self.resolve_topic_name("cmd_vel")
         if stamped_cmd_vel:
             self.create_subscription(
                 TwistStamped, "cmd_vel", lambda m: self._on_cmd(m.twist), 10
@@ -168,15 +179,20 @@ class SimulatorNode(Node):
         ):
             self.stop_reasons.append(reason)
 
+    @property
+    def stamp(self) -> float:
+        """The time of the messages: the robot's t plus ``clock_offset``."""
+        return self.robot.t + self.clock_offset
+
     # -- publishing ------------------------------------------------------------------------------
 
     def publish_clock(self) -> None:
-        self._clock_pub.publish(Clock(clock=_time_msg(self.robot.t)))
+        self._clock_pub.publish(Clock(clock=_time_msg(self.stamp)))
 
     def publish_odometry(self) -> None:
         r = self.robot
         msg = Odometry()
-        msg.header.stamp = _time_msg(r.t)
+        msg.header.stamp = _time_msg(self.stamp)
         msg.header.frame_id = self.odom_frame
         msg.child_frame_id = self.base_frame
         msg.pose.pose.position.x = r.x + self.offset[0]
@@ -189,7 +205,7 @@ class SimulatorNode(Node):
 
     def scan_message(self) -> LaserScanMsg:
         """The scan at the robot's current pose, stamped now."""
-        return laser_scan_msg(self.robot.t, self.scan_frame, self.robot.scan())
+        return laser_scan_msg(self.stamp, self.scan_frame, self.robot.scan())
 
     # -- the run -------------------------------------------------------------------------------
 
@@ -274,3 +290,83 @@ class SimulatorNode(Node):
             last_state=dict(self.last_state),
             poses=poses,
         )
+
+    def run_real_time(
+        self,
+        executor: Executor,
+        *,
+        duration: float,
+        speed: float = 1.0,
+        goal_tolerance: float = 0.05,
+        stop_when_reached: bool = False,
+        should_stop: Callable[[], bool] = lambda: False,
+        on_status: Callable[[SimRun], None] | None = None,
+        status_every: float = 1.0,
+    ) -> SimRun:
+        """Free running, as a robot does: simulated time runs at ``speed`` times the wall
+        clock, and the simulator waits for no one (``hybridnav-ros-sim``).
+
+        Ends after ``duration`` simulated seconds, when ``should_stop()`` (a signal), or
+        — with ``stop_when_reached`` — once the robot is within ``goal_tolerance`` of
+        the target.  ``on_status`` is called every ``status_every`` wall seconds with the
+        run so far.  If the process falls behind (a loaded machine), simulated time
+        catches up step by step without waiting, so stamps never run ahead of
+        ``speed`` × the wall time."""
+        for name, v in (("duration", duration), ("speed", speed),
+                        ("status_every", status_every)):
+            if not (v > 0.0 and math.isfinite(v)):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+        wall0 = time.perf_counter()
+        r = self.robot
+        t_sim0 = r.t
+        steps = scans = 0
+        reached = False
+        next_status = wall0 + status_every
+        poses: list[tuple[float, float, float, float]] = []
+
+        def outcome() -> SimRun:
+            return SimRun(
+                reached=reached,
+                time=r.t,
+                final_distance=math.hypot(r.x, r.y),
+                min_clearance=r.min_clearance,
+                path_length=r.path_length,
+                steps=steps,
+                scans=scans,
+                commands=self.commands,
+                wall_s=time.perf_counter() - wall0,
+                modes=list(self.modes),
+                compute_s=list(self.compute_s),
+                stop_reasons=list(self.stop_reasons),
+                last_state=dict(self.last_state),
+                poses=poses,
+            )
+
+        max_steps = math.ceil(duration / self.dt)
+        while steps < max_steps and not should_stop():
+            self.publish_clock()
+            scan_now = steps % self.scan_every == 0
+            if scan_now or steps % self.odom_every == 0:
+                self.publish_odometry()
+            if scan_now:
+                self._scan_pub.publish(self.scan_message())
+                scans += 1
+                poses.append((r.t, r.x + self.offset[0], r.y + self.offset[1], r.theta))
+            executor.spin_once(timeout_sec=0.0)
+            while (ahead := (r.t - t_sim0) / speed - (time.perf_counter() - wall0)) > 0:
+                executor.spin_once(timeout_sec=min(ahead, 0.05))
+                if should_stop():
+                    break
+            if not reached and math.hypot(r.x, r.y) <= goal_tolerance:
+                reached = True
+                if on_status is not None:
+                    on_status(outcome())
+                if stop_when_reached:
+                    break
+            now = time.perf_counter()
+            if on_status is not None and now >= next_status:
+                next_status = now + status_every
+                on_status(outcome())
+            r.step(self.dt)
+            steps += 1
+        return outcome()

@@ -48,6 +48,7 @@ from hybridnav.scenario.limits import (
 )
 from hybridnav.scenario.load import (
     check_scenario,
+    checked_scenario,
     list_scenarios,
     load_scenario,
     parameter_error_to_scenario_error,
@@ -107,6 +108,7 @@ __all__ = [
     "WorkspaceModel",
     "beam_gap_check",
     "check_scenario",
+    "checked_scenario",
     "controller_key_model",
     "controller_keys",
     "controller_types",

@@ -50,9 +50,16 @@ def _check_polygon(
     raise chk.error(loc, _crossing_rule(v))
 
 
+def _coord(c: float) -> str:
+    """A coordinate for a message, in the file's frame: 4.0 -> 4, 0.1234567 -> 0.1235."""
+    c = float(c) + 0.0  # no "-0"
+    return f"{c:.4g}"
+
+
 def _crossing_rule(v: Any) -> str:
-    """Where a polygon's boundary crosses or touches itself, in words: the first pair of
-    non-adjacent edges that meet (edge k runs from vertex k to vertex k + 1)."""
+    """Where a polygon's boundary crosses or touches itself, in words: a point where it
+    does and the first pair of non-adjacent edges that meet there (edge k runs from
+    vertex k to vertex k + 1)."""
     import numpy as np
 
     n = len(v)
@@ -78,9 +85,13 @@ def _crossing_rule(v: Any) -> str:
         overlap &= np.minimum(t0, t1) <= 1.0
         hit = np.flatnonzero(crossing | overlap)
         if len(hit):
-            i, k = int(edges[x]), int(edges[ys[hit[0]]])
+            h = int(hit[0])
+            i, k = int(edges[x]), int(edges[ys[h]])
+            along = float(t[h]) if crossing[h] else max(0.0, float(min(t0[h], t1[h])))
+            near = p[x] + along * r[x]
             return (
-                f"the boundary crosses or touches itself: edge {i} (vertex {i} to vertex "
+                f"the boundary crosses or touches itself near ({_coord(near[0])}, "
+                f"{_coord(near[1])}): edge {i} (vertex {i} to vertex "
                 f"{(i + 1) % n}) meets edge {k} (vertex {k} to vertex {(k + 1) % n}); a "
                 "polygon must be simple: list its vertices in order round its boundary, "
                 "with no edge meeting another"

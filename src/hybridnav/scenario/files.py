@@ -7,7 +7,8 @@ them too) and loaded by their stem: ``load_scenario("fig3-7")``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import difflib
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -17,7 +18,13 @@ import yaml
 from hybridnav.errors import ScenarioError
 from hybridnav.scenario.yaml_io import FILE_KEY
 
-__all__ = ["read_named_file", "shipped_descriptions", "shipped_yaml_files"]
+__all__ = [
+    "LIST_COMMANDS",
+    "read_named_file",
+    "shipped_descriptions",
+    "shipped_yaml_files",
+    "unknown_name_rule",
+]
 
 
 def shipped_yaml_files(folder: str) -> dict[str, Traversable]:
@@ -43,6 +50,32 @@ def shipped_descriptions(folder: str) -> list[tuple[str, str]]:
         desc = data.get("description") if isinstance(data, Mapping) else None
         out.append((name, " ".join(str(desc).split()) if desc else ""))
     return out
+
+
+LIST_COMMANDS = {"scenarios": "hybridnav list"}
+"""The command that lists the files shipped in a package folder, where there is one."""
+
+_FEW = 8
+"""Up to this many shipped files, a refusal lists them all."""
+
+
+def unknown_name_rule(name: str, shipped: Sequence[str], folder: str, what: str) -> str:
+    """The rule for a name that is neither a file nor a shipped file: the closest shipped
+    names first ("did you mean 'fig3-7'?"), then the others in brief — all of them when
+    there are few, else how many and the command that lists them."""
+    near = difflib.get_close_matches(name, shipped, n=3, cutoff=0.6)
+    if near:  # the best match, and only those about as close as it
+        score = [difflib.SequenceMatcher(None, name, n).ratio() for n in near]
+        near = [n for n, r in zip(near, score, strict=True) if r >= score[0] - 0.1]
+    rule = f"no such file, and no shipped {what} of that name"
+    if near:
+        rule += "; did you mean " + " or ".join(repr(n) for n in near) + "?"
+    lister = LIST_COMMANDS.get(folder)
+    if not shipped:
+        return rule + f" (no {what} is shipped)"
+    if len(shipped) <= _FEW or lister is None:
+        return rule + f" (shipped: {', '.join(shipped)})"
+    return rule + f" ({len(shipped)} shipped; `{lister}` lists them)"
 
 
 def read_named_file(
@@ -88,11 +121,6 @@ def read_named_file(
     if found is None and path.is_dir():
         raise error(label, FILE_KEY, f"is a directory, not a {what} file")
     if found is None:
-        names = ", ".join(sorted(shipped)) or "none"
-        raise error(
-            label,
-            FILE_KEY,
-            f"no such file, and no shipped {what} of that name (shipped: {names})",
-        )
+        raise error(label, FILE_KEY, unknown_name_rule(label, sorted(shipped), folder, what))
     source = Path(str(found)) if isinstance(found, Path) else None
     return found.read_text(encoding="utf-8"), label, source

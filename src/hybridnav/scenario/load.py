@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
@@ -87,6 +87,50 @@ def parameter_error_to_scenario_error(
     return ScenarioError(file, key, _OBSTACLE_LABEL.sub(label, e.rule), line=line)
 
 
+LAYER_FRACTIONS = (
+    (0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.95, 0.1),
+    (0.7, 0.6, 0.5, 0.8, 0.9, 0.4, 0.3, 0.95, 0.2, 0.1),
+)
+"""The unicycle's default layers, when the family's defaults fail its rule: γ as these
+fractions of γ's upper bound (wide first), γs as fractions of γ (the band's middle
+first); 100 pairs at most, tried only for a file that sets neither γ nor γs."""
+
+
+def unicycle_layers(
+    error: ParameterError,
+    overrides: Mapping[str, Any],
+    unicycle: Any,
+    x0: Sequence[float],
+    rules: Callable[[Sequence[float], Mapping[str, Any]], Any],
+    gamma_bound: Callable[[Sequence[float], Mapping[str, Any]], float],
+) -> dict[str, float] | None:
+    """The default γ and γs of a ``model: unicycle`` robot when the family's defaults fail
+    the unicycle's layer rule (:func:`~hybridnav.control.unicycle.unicycle_check`): the
+    first pair of :data:`LAYER_FRACTIONS` that passes every rule, None when the file sets
+    γ or γs itself, the error is not about them, or no pair passes (the error stands).
+    Where a rule decides a parameter and some value passes it, the default is such a
+    value."""
+    if unicycle is None or error.key not in ("gamma", "gamma_s"):
+        return None
+    if "gamma" in overrides or "gamma_s" in overrides:
+        return None
+    try:
+        hi = float(gamma_bound(x0, overrides))
+    except (ParameterError, KeyError, TypeError, IndexError):
+        return None
+    if not (math.isfinite(hi) and hi > 0.0):
+        return None
+    for fg in LAYER_FRACTIONS[0]:
+        for fs in LAYER_FRACTIONS[1]:
+            layers = {"gamma": fg * hi, "gamma_s": fs * fg * hi}
+            try:
+                rules(x0, {**overrides, **layers})
+            except ParameterError:
+                continue
+            return layers
+    return None
+
+
 def _controller_check(
     ctype: str,
     dim: int,
@@ -101,63 +145,93 @@ def _controller_check(
     simulation: SimulationSpec,
     max_speed: float | None,
     unicycle: Any = None,
-) -> tuple[float, tuple[Any, ...]]:
+) -> tuple[float, tuple[Any, ...], dict[str, float]]:
     """The rules between the keys, the world and the starts, once everything is built:
     the controller's parameter rules for every start (for the sampled-data model the
     control-period rule of SPEC §5, the noise, sensing, LiDAR and unicycle rules), the
-    beam spacing (:func:`beam_gap_check`).  Returns the rs used and the parameters of
-    every start."""
+    beam spacing (:func:`beam_gap_check`).  Returns the rs used, the parameters of every
+    start and the keys the loader chose where the file set none (a unicycle's γ and γs:
+    :func:`unicycle_layers`; usually none)."""
     fam = family(ctype)
     overrides = fam.overrides_for(params, sensing.type, sensing.noise_std)
+
+    def rules(x0: Sequence[float], keys: Mapping[str, Any]) -> Any:
+        """The parameters of one start with ``keys``, through every rule (ParameterError)."""
+        p = fam.params_for_start(world, radius, safety_margin, keys, x0)
+        if simulation.control_rate is not None:
+            fam.sampled_data_check(p, world, centered, simulation.control_rate, max_speed)
+        if fam.noise_check is not None:
+            fam.noise_check(p, sensing.noise_std)
+        gamma = getattr(p, "gamma", None)  # the baselines have no γ-band
+        rg = sensing.range
+        if rg is not None and gamma is not None and not rg > p.ra + gamma:
+            raise chk.error(
+                ("sensing", "range"),
+                f"the sensing radius Rs = {rg:g} must exceed ra + γ = "
+                f"{p.ra + gamma:.6g} so the γ-band of an obstacle is seen whole (§3.5)",
+            )
+        if sensing.range is not None and fam.sensing_check is not None:
+            fam.sensing_check(p, sensing.range)
+        if sensing.type == "lidar" and fam.lidar_check is not None:
+            fam.lidar_check(p, world, centered, simulation.control_rate, max_speed, sensing)
+        if gamma is not None:
+            bad = dropout_gap_check(sensing, len(x0), p.ra, gamma)
+            if bad is not None:
+                raise chk.error(("sensing", bad[0]), bad[1])
+        if unicycle is not None:
+            from hybridnav.control.unicycle import unicycle_check
+
+            unicycle_check(p, unicycle, simulation.control_rate)
+        return p
+
+    def gamma_upper(x0: Sequence[float], keys: Mapping[str, Any]) -> float:
+        """γ's upper bound, as ``hybridnav check`` reports it."""
+        report = fam.check_report(world, radius, safety_margin, keys, [x0])
+        return float(report["ranges"]["gamma"][1])
+
     rs = safety_margin
     derived: list[Any] = []
-    for x0, loc in zip(centered, start_keys, strict=True):
+    chosen: dict[str, float] = {}
+    i = 0
+    # each start is checked once, and once more after the unicycle's layers were chosen
+    # at a later start (they apply to every start): at most 2·len(centered) passes
+    for _ in range(2 * len(centered) + 1):
+        if i >= len(centered):
+            break
+        x0, loc = centered[i], start_keys[i]
         try:
-            p = fam.params_for_start(world, radius, safety_margin, overrides, x0)
-            if simulation.control_rate is not None:
-                fam.sampled_data_check(p, world, centered, simulation.control_rate, max_speed)
-            if fam.noise_check is not None:
-                fam.noise_check(p, sensing.noise_std)
-            gamma = getattr(p, "gamma", None)  # the baselines have no γ-band
-            rg = sensing.range
-            if rg is not None and gamma is not None and not rg > p.ra + gamma:
-                raise chk.error(
-                    ("sensing", "range"),
-                    f"the sensing radius Rs = {rg:g} must exceed ra + γ = "
-                    f"{p.ra + gamma:.6g} so the γ-band of an obstacle is seen whole (§3.5)",
-                )
-            if sensing.range is not None and fam.sensing_check is not None:
-                fam.sensing_check(p, sensing.range)
-            if sensing.type == "lidar" and fam.lidar_check is not None:
-                fam.lidar_check(p, world, centered, simulation.control_rate, max_speed, sensing)
-            if gamma is not None:
-                bad = dropout_gap_check(sensing, len(x0), p.ra, gamma)
-                if bad is not None:
-                    raise chk.error(("sensing", bad[0]), bad[1])
-            if unicycle is not None:
-                from hybridnav.control.unicycle import unicycle_check
-
-                unicycle_check(p, unicycle, simulation.control_rate)
+            try:
+                p = rules(x0, overrides)
+            except ParameterError as e:
+                layers = unicycle_layers(e, overrides, unicycle, x0, rules, gamma_upper)
+                if layers is None:
+                    raise
+                overrides = {**overrides, **layers}  # every start takes the same layers
+                chosen = layers
+                derived, i = [], 0
+                continue
         except ParameterError as e:
             err = parameter_error_to_scenario_error(e, chk.file, dotted(loc))
             err.line = line_of(chk.node, key_loc(err.key))
             raise err from None
         rs = p.rs
         derived.append(p)
+        i += 1
     assert rs is not None
     gap = beam_gap_check(sensing, dim, radius + rs)
     if gap is not None:
         raise chk.error(("sensing", beam_gap_key(sensing, dim)), gap)
-    return float(rs), tuple(derived)
+    return float(rs), tuple(derived), chosen
 
 
-def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:
+def checked_scenario(scenario: Scenario) -> Scenario:
     """The loader's rules between keys, world and starts, on a scenario built in code (a
-    campaign's run): raises :class:`~hybridnav.errors.ScenarioError` naming the scenario
-    key, as the loader does; returns rs and the parameters of every start.  The rules on
-    the file's text and magnitudes are the loader's alone."""
+    campaign's run), and the scenario as the loader keeps it: its rs, the keys the loader
+    chose (a unicycle's layers) and the parameters of every start.  Raises
+    :class:`~hybridnav.errors.ScenarioError` naming the scenario key, as the loader does;
+    the rules on the file's text and magnitudes are the loader's alone."""
     given = None if math.isnan(scenario.safety_margin) else scenario.safety_margin
-    return _controller_check(
+    rs, params, chosen = _controller_check(
         scenario.controller_type,
         scenario.dimension,
         scenario.world,
@@ -174,6 +248,18 @@ def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:
         scenario.max_speed,
         scenario.unicycle,
     )
+    kept = dataclasses.replace(
+        scenario,
+        safety_margin=rs,
+        controller_params=FrozenMapping({**scenario.controller_params, **chosen}),
+    )
+    return dataclasses.replace(kept, start_params=params, start_params_key=kept.params_key())
+
+
+def check_scenario(scenario: Scenario) -> tuple[float, tuple[Any, ...]]:
+    """:func:`checked_scenario`'s rs and parameters of every start."""
+    kept = checked_scenario(scenario)
+    return kept.safety_margin, kept.start_params
 
 
 def _scenario(
@@ -206,7 +292,7 @@ def _scenario(
     max_speed = unicycle.max_speed if unicycle is not None else doc.robot.max_speed
     check_points(world, radius, target, starts, start_keys, chk)
     centered = [tuple(a - b for a, b in zip(s, target, strict=True)) for s in starts]
-    rs, start_params = _controller_check(
+    rs, start_params, chosen = _controller_check(
         doc.controller.type,
         dim,
         world,
@@ -232,7 +318,7 @@ def _scenario(
         max_speed=max_speed,
         controller_type=doc.controller.type,
         safety_margin=rs,
-        controller_params=FrozenMapping(controller_params),
+        controller_params=FrozenMapping({**controller_params, **chosen}),
         sensing=sensing,
         simulation=simulation,
         source=source,

@@ -26,6 +26,7 @@ __all__ = [
     "describe",
     "dotted",
     "key_loc",
+    "ordered_errors",
     "schema_error",
     "unknown_key_rule",
 ]
@@ -181,6 +182,37 @@ def _rule(err: Mapping[str, Any], root: type[BaseModel], loc: Sequence[str | int
     return str(err.get("msg", "invalid value"))
 
 
+def ordered_errors(e: ValidationError) -> list[Any]:
+    """The errors of ``e``, unknown keys first (in the file's order), then the others.
+
+    A misspelt key (``raduis:``) also makes the key it was meant to be missing; the
+    unknown key is the cause, so it is named first.
+    """
+    errs = list(e.errors())
+    return sorted(errs, key=lambda err: err["type"] != "extra_forbidden")
+
+
+def _misspelt_key(
+    err: Mapping[str, Any], root: type[BaseModel], loc: Sequence[str | int]
+) -> tuple[str, str] | None:
+    """For a missing key whose mapping holds a key of a similar name that the schema
+    does not declare (e.g. ``controller: {tpye: ...}``, where the controller's own keys
+    are allowed): that key and the rule naming it, else None."""
+    given = err.get("input")
+    parent = _model_at(root, loc[:-1])
+    if not isinstance(given, Mapping) or parent is None or not loc:
+        return None
+    missing = str(loc[-1])
+    strangers = [str(k) for k in given if str(k) not in parent.model_fields]
+    near = difflib.get_close_matches(missing, strangers, n=1)
+    if not near:
+        return None
+    return near[0], (
+        f"unknown key {near[0]!r}; did you mean {missing!r}? (the required key {missing!r} "
+        "is missing)"
+    )
+
+
 def schema_error(
     e: ValidationError,
     root: type[BaseModel],
@@ -188,13 +220,28 @@ def schema_error(
     node: yaml.Node | None,
     prefix: tuple[str | int, ...] = (),
 ) -> ScenarioError:
-    """The first error of a ValidationError as a ScenarioError."""
-    errs = e.errors()
+    """The first error of a ValidationError as a ScenarioError: an unknown key before
+    any other (:func:`ordered_errors`), and a missing key whose mapping holds a key of
+    a similar name is reported as that key misspelt."""
+    errs = ordered_errors(e)
     err = errs[0]
     loc = tuple(err["loc"])
     rule = _rule(err, root, loc)
-    if len(errs) > 1:
-        rule += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
+    meant: tuple[str | int, ...] | None = None  # the missing key a misspelling explains
+    if err["type"] == "missing":
+        misspelt = _misspelt_key(err, root, loc)
+        if misspelt is not None:
+            meant, loc, rule = loc, (*loc[:-1], misspelt[0]), misspelt[1]
+    elif err["type"] == "extra_forbidden":
+        parent = _model_at(root, loc[:-1])
+        fields = list(parent.model_fields) if parent is not None else []
+        near = difflib.get_close_matches(str(loc[-1]), fields, n=1)
+        meant = (*loc[:-1], near[0]) if near else None
+    more = [
+        x for x in errs[1:] if not (x["type"] == "missing" and tuple(x["loc"]) == meant)
+    ]
+    if more:
+        rule += f" (and {len(more)} more problem{'s' if len(more) > 1 else ''})"
     full = prefix + loc
     return ScenarioError(file, dotted(full), rule, line=line_of(node, full))
 

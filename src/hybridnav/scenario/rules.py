@@ -17,7 +17,13 @@ from pydantic import ValidationError
 
 from hybridnav.control.registry import family, family_names
 from hybridnav.errors import ParameterError
-from hybridnav.scenario.messages import Checker, dotted, schema_error, unknown_key_rule
+from hybridnav.scenario.messages import (
+    Checker,
+    dotted,
+    ordered_errors,
+    schema_error,
+    unknown_key_rule,
+)
 from hybridnav.scenario.model import (
     SHAPES_2D,
     SHAPES_3D,
@@ -150,7 +156,7 @@ def controller_params_of(doc: ScenarioFile, dim: int, chk: Checker) -> dict[str,
     try:
         keys = keys_model.model_validate(extra)
     except ValidationError as e:
-        err = e.errors()[0]
+        err = ordered_errors(e)[0]
         loc = tuple(err["loc"])
         if err["type"] == "extra_forbidden":
             allowed = ["type", "safety_margin", *keys_model.model_fields]
