@@ -41,8 +41,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hybridnav.errors import HybridnavError
-from hybridnav.hybrid.arc import HybridArc, JumpEvent
-from hybridnav.hybrid.solver import StallDetector
+from hybridnav.hybrid.arc import HybridArc
+from hybridnav.hybrid.solver import ArcRecorder, StallDetector, rk4_held, tick_substeps
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -142,14 +142,7 @@ class Simulation:
         self._last_jump_t = -math.inf
         self._wall = 0.0
         self._termination = ""
-        self._rows_t: list[float] = []
-        self._rows_j: list[int] = []
-        self._rows_x: list[Vec] = []
-        self._rows_u: list[Vec] = []
-        self._rows_m: list[int] = []
-        self._rows_q: list[Any] = []
-        self._rows_c: list[float] = []
-        self._jumps: list[JumpEvent] = []
+        self._rows = ArcRecorder()
         self._u: Vec = self._system.control(x, q)
         self._obs: Any = self._system.observe(x)  # the observation u was computed from
         self._clearance, stop = self._monitor(x)
@@ -209,9 +202,7 @@ class Simulation:
             if not allowed:
                 break
             q_after = system.jump_map(x, q)
-            self._jumps.append(
-                JumpEvent(len(self._rows_t) - 1, self._t, self._j, x.copy(), q, q_after)
-            )
+            self._rows.jump(self._t, self._j, x, q, q_after)
             q = q_after
             self._q = q
             self._j += 1
@@ -219,7 +210,7 @@ class Simulation:
             self._last_jump_t = self._t
             self._u = system.control(x, q)
             self._record()
-            if consecutive > cfg.max_consecutive_jumps or len(self._jumps) > cfg.max_jumps:
+            if consecutive > cfg.max_consecutive_jumps or len(self._rows.jumps) > cfg.max_jumps:
                 zeno = True
                 break
         if zeno:
@@ -233,17 +224,10 @@ class Simulation:
         # -- hold u until the next tick, integrating the plant ----------------------------
         period = self._period
         tick = self._tick
-        t_start = tick * period
-        t_stop = cfg.t_max if tick == self._n_ticks - 1 else (tick + 1) * period
-        n_sub = max(1, math.ceil((t_stop - t_start) / cfg.dt - 1e-9))
-        h = (t_stop - t_start) / n_sub
+        t_start, t_stop, n_sub, h = tick_substeps(tick, self._n_ticks, period, cfg)
         stop: str | None = None
         for i in range(1, n_sub + 1):
-            k1 = system.plant_rhs(x, u)
-            k2 = system.plant_rhs(x + (0.5 * h) * k1, u)
-            k3 = system.plant_rhs(x + (0.5 * h) * k2, u)
-            k4 = system.plant_rhs(x + h * k3, u)
-            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            x = rk4_held(system.plant_rhs, x, u, h)
             self._x = x
             self._t = t_stop if i == n_sub else t_start + i * h
             self._steps += 1
@@ -276,13 +260,15 @@ class Simulation:
         return c, None
 
     def _record(self) -> None:
-        self._rows_t.append(self._t)
-        self._rows_j.append(self._j)
-        self._rows_x.append(self._x.copy())
-        self._rows_u.append(np.array(self._u, dtype=float))
-        self._rows_m.append(self._system.mode(self._q))
-        self._rows_q.append(self._q)
-        self._rows_c.append(self._clearance)
+        self._rows.add(
+            self._t,
+            self._j,
+            self._x,
+            np.array(self._u, dtype=float),
+            self._system.mode(self._q),
+            self._q,
+            self._clearance,
+        )
 
     # -- what the loop reads --------------------------------------------------------------
 
@@ -400,7 +386,7 @@ class Simulation:
     @property
     def min_clearance(self) -> float:
         """The smallest :attr:`clearance` so far."""
-        return float(min(self._rows_c))
+        return float(min(self._rows.c))
 
     @property
     def collided(self) -> bool:
@@ -415,16 +401,7 @@ class Simulation:
         """The hybrid arc so far, target frame, as ``hybridnav run`` records it: a row per
         integration step and at each jump (a unicycle's x is the position, θ in
         ``heading``, u = (ν, ω))."""
-        arc = HybridArc(
-            t=np.asarray(self._rows_t, dtype=float),
-            j=np.asarray(self._rows_j, dtype=np.int64),
-            x=np.asarray(self._rows_x, dtype=float),
-            u=np.asarray(self._rows_u, dtype=float),
-            m=np.asarray(self._rows_m, dtype=np.int64),
-            q=tuple(self._rows_q),
-            clearance=np.asarray(self._rows_c, dtype=float),
-            jumps=tuple(self._jumps),
-        )
+        arc = self._rows.arc()
         if self._unicycle:
             from hybridnav.runner import _unicycle_arc
 

@@ -116,7 +116,7 @@ class Scene2D(PackedScene[Shape2D, Workspace]):
         is the distance from p along θ_i to the first point of ∂O_W — every obstacle
         and, when the scene has a workspace, the boundary ∂W of O_0 — or +inf when there
         is none within max_range (the sensing radius Rs; REP 117's "no return", so
-        rg = min(Rs, value)).  The detected points are λ(p, θ_i) = p + out[i](cos θ_i,
+        rg = min(Rs, value)).  The detected points are λ(p, θ_i) = p + out[i]·(cos θ_i,
         sin θ_i) (3.34).  Exact against polygons, boxes, disks and ellipses (a ray
         tangent to a disk or an ellipse within a relative 1e-12 counts as a hit).  From a
         point in an obstacle (boundary included) or outside W every beam is 0.

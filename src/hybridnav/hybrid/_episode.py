@@ -190,7 +190,7 @@ def _monitor(clearance, true_scene, x, cfg, dim):  # type: ignore[no-untyped-def
 
 @njit(cache=True)
 def _record(n, t, j, x, f, q, clear, T, J, X, U, Q, C):  # type: ignore[no-untyped-def]  # pragma: no cover
-    """Row n of the arc: t, j, x, u = f, q and the clearance (the reference's _Rows.add)."""
+    """Row n of the arc: t, j, x, u = f, q and the clearance (the reference's ArcRecorder.add)."""
     T[n] = t
     J[n] = j
     for i in range(x.shape[0]):

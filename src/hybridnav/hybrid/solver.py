@@ -209,8 +209,9 @@ class Solution(Generic[Q]):
     ``timeout`` one of ``t_max``, ``max_steps``, ``max_wall_time``."""
 
 
-class _Rows:
-    """The rows of a hybrid arc as they are recorded, then the :class:`HybridArc`."""
+class ArcRecorder:
+    """The rows of a hybrid arc as they are recorded, then the :class:`HybridArc` (the
+    solvers and :class:`hybridnav.simulation.Simulation` record through it)."""
 
     def __init__(self) -> None:
         self.t: list[float] = []
@@ -312,7 +313,7 @@ def simulate(
     q = q0
     t = 0.0
     j = 0
-    rows = _Rows()
+    rows = ArcRecorder()
     last_jump_t = -math.inf
     consecutive = 0
     neither = 0
@@ -419,6 +420,26 @@ def simulate(
     return Solution(arc, status, steps, neither, time.perf_counter() - wall0, termination)
 
 
+def tick_substeps(
+    tick: int, n_ticks: int, period: float, cfg: SolverConfig
+) -> tuple[float, float, int, float]:
+    """(start, end, number of RK4 sub-steps, their length h ≤ dt) of tick ``tick`` of the
+    sampled-data model: tick k holds u on [kT, (k + 1)T], the last one ends at t_max."""
+    t_start = tick * period
+    t_stop = cfg.t_max if tick == n_ticks - 1 else (tick + 1) * period
+    n_sub = max(1, math.ceil((t_stop - t_start) / cfg.dt - 1e-9))
+    return t_start, t_stop, n_sub, (t_stop - t_start) / n_sub
+
+
+def rk4_held(rhs: Callable[[Vec, Vec], Vec], x: Vec, u: Vec, h: float) -> Vec:
+    """One RK4 step of ẋ = rhs(x, u) with the input u held."""
+    k1 = rhs(x, u)
+    k2 = rhs(x + (0.5 * h) * k1, u)
+    k3 = rhs(x + (0.5 * h) * k2, u)
+    k4 = rhs(x + h * k3, u)
+    return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
 def simulate_sampled(
     system: SampledSystem[Q],
     x0: Vec,
@@ -438,7 +459,7 @@ def simulate_sampled(
     q = q0
     t = 0.0
     j = 0
-    rows = _Rows()
+    rows = ArcRecorder()
     last_jump_t = -math.inf
     neither = 0
     steps = 0
@@ -499,16 +520,9 @@ def simulate_sampled(
             neither += 1
         u = system.control(x, q)
         # -- hold u until the next tick, integrating the plant -------------------------
-        t_start = tick * period
-        t_stop = cfg.t_max if tick == n_ticks - 1 else (tick + 1) * period
-        n_sub = max(1, math.ceil((t_stop - t_start) / cfg.dt - 1e-9))
-        h = (t_stop - t_start) / n_sub
+        t_start, t_stop, n_sub, h = tick_substeps(tick, n_ticks, period, cfg)
         for i in range(1, n_sub + 1):
-            k1 = system.plant_rhs(x, u)
-            k2 = system.plant_rhs(x + (0.5 * h) * k1, u)
-            k3 = system.plant_rhs(x + (0.5 * h) * k2, u)
-            k4 = system.plant_rhs(x + h * k3, u)
-            x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            x = rk4_held(system.plant_rhs, x, u, h)
             t = t_stop if i == n_sub else t_start + i * h
             steps += 1
             clearance, stop = monitor(x)
