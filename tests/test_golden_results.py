@@ -3,7 +3,9 @@
 The result of ``hybridnav run NAME --json`` for every shipped scenario, every key but
 ``wall_time_s``, must equal the values in ``tests/data/golden_results/NAME.json``: exactly
 for strings, booleans and integers (statuses, termination causes, jump and step counts),
-within 1e-9 (absolute, or relative for numbers above 1) for floats.  A refactoring that is
+within 1e-9 (absolute, or relative for numbers above 1) for floats.  The comparison of
+every scenario is marked ``slow`` (half a minute): ``python -m pytest -m slow`` and
+``.ci/run`` run it.  A refactoring that is
 not meant to change what a run does must leave this test green; a change that is meant to
 (a controller's law, a perception rule) regenerates the values and says so in its commit:
 
@@ -72,6 +74,7 @@ def test_every_shipped_scenario_has_a_golden_result() -> None:
     assert not extra, f"golden results of no shipped scenario: {extra}"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SHIPPED)
 def test_result_equals_the_golden_one(name: str) -> None:
     path = GOLDEN / f"{name}.json"

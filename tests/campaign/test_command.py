@@ -11,6 +11,7 @@ import pytest
 from hybridnav.cli import main
 
 
+@pytest.mark.slow
 def test_campaign_command_runs_resumes_and_reports(
     tmp_path: Path, micro_spec: dict[str, Any], write_spec: Any, capsys: pytest.CaptureFixture[str]
 ) -> None:

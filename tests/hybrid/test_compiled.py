@@ -65,6 +65,7 @@ def test_shipped_scenario_compiled_equals_reference(
         assert_same_run(a, b, tol)
 
 
+@pytest.mark.slow
 def test_every_compiled_shipped_scenario_equals_reference(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -246,6 +246,7 @@ def test_a_goal_on_the_goal_pose_topic_replaces_the_parameter(ros):
         ex.shutdown()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_stops_the_robot_before_the_node_exits(ros, signum):
     listener = rclpy.create_node("shutdown_listener")

@@ -151,6 +151,7 @@ def _drive(tmp_path: Path, scenario: str, sim_args: list[str], wall_budget: floa
     return json.loads(out.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_the_two_commands_drive_a_robot_round_a_wall_to_the_goal(tmp_path: Path):
     """A wall between start and target: 14 s of simulated time at ×4, a few seconds."""
     world = tmp_path / "ros-wall.yaml"
