@@ -274,6 +274,18 @@ class SimulatorNode(Node):
         end = time.perf_counter() + 0.05
         while time.perf_counter() < end:
             executor.spin_once(timeout_sec=0.01)
+        return self._outcome(reached, steps, scans, wall0, poses)
+
+    def _outcome(
+        self,
+        reached: bool,
+        steps: int,
+        scans: int,
+        wall0: float,
+        poses: list[tuple[float, float, float, float]],
+    ) -> SimRun:
+        """The run so far, as a :class:`SimRun`."""
+        r = self.robot
         return SimRun(
             reached=reached,
             time=r.t,
@@ -325,22 +337,7 @@ class SimulatorNode(Node):
         poses: list[tuple[float, float, float, float]] = []
 
         def outcome() -> SimRun:
-            return SimRun(
-                reached=reached,
-                time=r.t,
-                final_distance=math.hypot(r.x, r.y),
-                min_clearance=r.min_clearance,
-                path_length=r.path_length,
-                steps=steps,
-                scans=scans,
-                commands=self.commands,
-                wall_s=time.perf_counter() - wall0,
-                modes=list(self.modes),
-                compute_s=list(self.compute_s),
-                stop_reasons=list(self.stop_reasons),
-                last_state=dict(self.last_state),
-                poses=poses,
-            )
+            return self._outcome(reached, steps, scans, wall0, poses)
 
         max_steps = math.ceil(duration / self.dt)
         while steps < max_steps and not should_stop():
